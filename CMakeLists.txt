@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(bifctl VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(BIFCTL_BUILD_TESTS "Build the tests" ON)
+option(BIFCTL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+
+file(GLOB_RECURSE BIFCTL_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+add_library(bifctl_lib ${BIFCTL_SOURCES})
+set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
+target_include_directories(bifctl_lib PUBLIC include)
+target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt
+                      nlohmann_json::nlohmann_json
+                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11)
+target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
+target_compile_definitions(bifctl_lib PUBLIC
+  BIFCTL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(bifctl src/cli/main.cpp)
+target_link_libraries(bifctl PRIVATE bifctl_lib CLI11::CLI11)
+
+if(BIFCTL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BIFCTL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB BIFCTL_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(bench_source ${BIFCTL_BENCHES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} PRIVATE bifctl_lib benchmark::benchmark)
+endforeach()

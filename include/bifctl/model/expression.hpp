@@ -1,0 +1,53 @@
+// Parser for the expression language of model files:
+//   + - * / ^ (also **), unary minus, parentheses, numbers in C notation,
+//   pi, and sin cos tan asin acos atan atan2 sinh cosh tanh exp log sqrt abs
+//   min max.
+// ^ binds tighter than unary minus (-x^2 = -(x^2)) and is right-associative.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace bifctl {
+
+// A syntax error inside one expression; offset/length index the expression
+// text so the caller can point at the file line and column.
+class ExpressionError : public std::runtime_error {
+ public:
+  ExpressionError(int offset, int length, const std::string& message)
+      : std::runtime_error(message), offset(offset), length(length) {}
+  int offset;
+  int length;
+};
+
+struct Expression {
+  enum class Kind { kNumber, kSymbol, kUnary, kBinary, kCall };
+  Kind kind = Kind::kNumber;
+  double number = 0.0;
+  std::string name;  // symbol or function name
+  char op = 0;       // '+', '-', '*', '/', '^' (unary: '-')
+  std::vector<std::unique_ptr<Expression>> args;
+  int offset = 0;  // position of this node's text in the source
+  int length = 0;
+};
+
+std::unique_ptr<Expression> ParseExpression(std::string_view text);
+
+// Every symbol (not function) name the expression refers to, with offsets.
+void CollectSymbols(const Expression& e,
+                    std::vector<const Expression*>* symbols);
+
+// The function table: arity of a known function, or -1.
+int FunctionArity(std::string_view name);
+// Names that model symbols may not use (functions and constants).
+bool IsReservedName(std::string_view name);
+// A valid identifier: letter or '_' then letters, digits, '_'.
+bool IsIdentifier(std::string_view name);
+
+// Back to text (fully parenthesised where needed), for messages and `info`.
+std::string ToString(const Expression& e);
+
+}  // namespace bifctl

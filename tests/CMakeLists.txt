@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB BIFCTL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(test_source ${BIFCTL_TESTS})
+  get_filename_component(test_name ${test_source} NAME_WE)
+  add_executable(${test_name} ${test_source})
+  target_link_libraries(${test_name} PRIVATE bifctl_lib GTest::gtest_main)
+  target_compile_definitions(${test_name} PRIVATE
+    BIFCTL_BINARY="$<TARGET_FILE:bifctl>")
+  add_dependencies(${test_name} bifctl)
+  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+endforeach()
