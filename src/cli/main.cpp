@@ -1,1 +1,7 @@
-int main() { return 0; }
+#include <iostream>
+
+#include "bifctl/cli/app.hpp"
+
+int main(int argc, char** argv) {
+  return bifctl::RunCli(argc, argv, std::cout, std::cerr);
+}

@@ -1,0 +1,203 @@
+#include "bifctl/io/json.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace bifctl {
+
+using nlohmann::json;
+
+namespace {
+
+// NaN and Inf are not JSON; they become null.
+json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json Complex(std::complex<double> z) {
+  return {{"re", Number(z.real())}, {"im", Number(z.imag())}};
+}
+
+json ComplexList(const Eigen::VectorXcd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(Complex(v[i]));
+  return a;
+}
+
+template <class Vector>
+json ByName(const std::vector<Symbol>& symbols, const Vector& v) {
+  json o = json::object();
+  for (size_t i = 0; i < symbols.size() && i < static_cast<size_t>(v.size()); ++i) {
+    if constexpr (std::is_same_v<typename Vector::Scalar, double>) {
+      o[symbols[i].name] = Number(v[i]);
+    } else {
+      o[symbols[i].name] = Complex(v[i]);
+    }
+  }
+  return o;
+}
+
+json SymbolList(const std::vector<Symbol>& symbols, const char* value_key) {
+  json a = json::array();
+  for (const auto& s : symbols) {
+    json o = {{"name", s.name}, {"unit", s.unit}, {"description", s.description}};
+    if (value_key) o[value_key] = Number(s.value);
+    a.push_back(o);
+  }
+  return a;
+}
+
+}  // namespace
+
+json ToJson(const ModelInfo& info) {
+  return {{"name", info.name},
+          {"description", info.description},
+          {"source", info.source},
+          {"states", SymbolList(info.states, "initial")},
+          {"parameters", SymbolList(info.parameters, "value")},
+          {"inputs", SymbolList(info.inputs, "value")},
+          {"outputs", SymbolList(info.outputs, nullptr)}};
+}
+
+json ToJson(const ModelInfo& info, const EquilibriumResult& e) {
+  return {{"converged", e.converged()},
+          {"termination", ToString(e.termination)},
+          {"message", e.message},
+          {"state", ByName(info.states, e.point.x)},
+          {"parameters", ByName(info.parameters, e.point.p)},
+          {"inputs", ByName(info.inputs, e.point.u)},
+          {"residual", Number(e.residual)},
+          {"iterations", e.iterations},
+          {"eigenvalues", ComplexList(e.spectrum.eigenvalues)},
+          {"unstable_count", e.spectrum.unstable_count},
+          {"stability", ToString(e.spectrum.stability)}};
+}
+
+json ToJson(const ModelInfo& info, const Branch& branch) {
+  json points = json::array();
+  for (const auto& p : branch.points) {
+    points.push_back({{"type", ToString(p.type)},
+                      {"parameter", Number(p.parameter)},
+                      {"state", ByName(info.states, p.x)},
+                      {"norm", Number(p.x.norm())},
+                      {"arclength", Number(p.arclength)},
+                      {"step", p.step},
+                      {"eigenvalues", ComplexList(p.eigenvalues)},
+                      {"unstable_count", p.unstable_count},
+                      {"stability", ToString(p.stability)}});
+  }
+  json special = json::array();
+  for (int i : branch.special) {
+    special.push_back({{"index", i},
+                       {"type", ToString(branch.points[i].type)},
+                       {"parameter", Number(branch.points[i].parameter)}});
+  }
+  return {{"parameter", branch.parameter_name},
+          {"termination", ToString(branch.termination)},
+          {"message", branch.message},
+          {"fixed_parameters", ByName(info.parameters, branch.base.p)},
+          {"inputs", ByName(info.inputs, branch.base.u)},
+          {"points", points},
+          {"special_points", special}};
+}
+
+json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
+  return {
+      {"type", "HB"},
+      {"parameter", h.parameter_name},
+      {"mu_c", Number(h.mu_c)},
+      {"state", ByName(info.states, h.point.x)},
+      {"omega", Number(h.omega)},
+      {"period", Number(h.period())},
+      {"transversality", Number(h.transversality)},
+      {"frequency_rate", Number(h.frequency_rate)},
+      {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
+      {"normalise_component", info.states[h.normalise_component].name},
+      {"r", ByName(info.states, h.r)},
+      {"l", ByName(info.states, h.l)},
+      {"a", ByName(info.states, h.a)},
+      {"b", ByName(info.states, h.b)},
+      {"c1", Complex(h.c1)},
+      {"beta2", Number(h.beta2)},
+      {"l1_kuznetsov", Number(h.l1)},
+      {"mu2", Number(h.mu2)},
+      {"tau2", Number(h.tau2)},
+      {"supercritical", h.supercritical()},
+      {"orbit_side", h.side() > 0 ? "above" : "below"},
+      {"verdict", h.Verdict()},
+      {"conventions",
+       {{"r", "L0 r = i omega r, r_k = 1 for the normalising state"},
+        {"l", "l L0 = i omega l, l r = 1"},
+        {"beta2",
+         "2 Re{2 l Q0(r,a) + l Q0(conj r,b) + (3/4) l C0(r,r,conj r)}"},
+        {"l1_kuznetsov", "Re(c1)/omega with |q| = 1, <p,q> = 1"},
+        {"mu2", "mu - mu_c = mu2 eps^2, mu2 = -beta2/(2 alpha')"},
+        {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
+        {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
+}
+
+json ToJson(const ModelInfo& info, const FoldNormalForm& f) {
+  return {{"type", "LP"},
+          {"parameter", f.parameter_name},
+          {"mu_c", Number(f.mu_c)},
+          {"state", ByName(info.states, f.point.x)},
+          {"r", ByName(info.states, f.vectors.r)},
+          {"l", ByName(info.states, f.vectors.l)},
+          {"noncritical_eigenvalues", ComplexList(f.vectors.noncritical_eigenvalues)},
+          {"l_Q0_rr", Number(f.l_q0_rr)},
+          {"l_f_mu", Number(f.l_f_mu)},
+          {"curvature", Number(f.curvature())}};
+}
+
+json ToJson(const ModelInfo& info, const BranchPointNormalForm& b) {
+  json j = {{"type", "BP"},
+            {"kind", ToString(b.kind)},
+            {"parameter", b.parameter_name},
+            {"mu_c", Number(b.mu_c)},
+            {"state", ByName(info.states, b.point.x)},
+            {"r", ByName(info.states, b.vectors.r)},
+            {"l", ByName(info.states, b.vectors.l)},
+            {"noncritical_eigenvalues", ComplexList(b.vectors.noncritical_eigenvalues)},
+            {"transversality", Number(b.transversality)},
+            {"beta1", Number(b.beta1)},
+            {"mu1", Number(b.mu1)}};
+  if (b.kind == BranchPointKind::kPitchfork) {
+    j["beta2"] = Number(b.beta2);
+    j["mu2"] = Number(b.mu2);
+  }
+  return j;
+}
+
+json ToJson(const std::vector<HopfSensitivity>& rows) {
+  json a = json::array();
+  for (const auto& r : rows) {
+    a.push_back({{"parameter", r.parameter},
+                 {"value", Number(r.value)},
+                 {"dmu_c", Number(r.dmu_c)},
+                 {"dbeta2", Number(r.dbeta2)},
+                 {"d2beta2", Number(r.d2beta2)}});
+  }
+  return a;
+}
+
+std::string BranchToCsv(const ModelInfo& info, const Branch& branch) {
+  std::string out = fmt::format("index,type,{}", branch.parameter_name);
+  for (const auto& s : info.states) out += "," + s.name;
+  out += ",norm,unstable_count,stability";
+  const int n = info.state_count();
+  for (int k = 0; k < n; ++k) out += fmt::format(",eig{}_re,eig{}_im", k + 1, k + 1);
+  out += "\n";
+  for (size_t i = 0; i < branch.points.size(); ++i) {
+    const auto& p = branch.points[i];
+    out += fmt::format("{},{},{:.17g}", i, ToString(p.type), p.parameter);
+    for (int k = 0; k < n; ++k) out += fmt::format(",{:.17g}", p.x[k]);
+    out += fmt::format(",{:.17g},{},{}", p.x.norm(), p.unstable_count,
+                       ToString(p.stability));
+    for (int k = 0; k < n; ++k)
+      out += fmt::format(",{:.17g},{:.17g}", p.eigenvalues[k].real(),
+                         p.eigenvalues[k].imag());
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace bifctl
