@@ -198,7 +198,9 @@ void RequireFinite(const Model& model, const OperatingPoint& at,
     throw InputError(fmt::format(
         "the equation for '{}' evaluates to {} {} ({}); check the parameter "
         "values and the starting point",
-        info.states[i].name, f[i], context, point));
+        info.states[i].name,
+        std::isnan(f[i]) ? "NaN" : (f[i] > 0 ? "+Inf" : "-Inf"), context,
+        point));
   }
 }
 

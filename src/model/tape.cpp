@@ -140,6 +140,15 @@ Tape TapeBuilder::Finish() {
   // Stable partition: instructions that depend on no state or input first.
   const auto& code = tape_.code_;
   const int n = static_cast<int>(code.size());
+  // Only instructions that a result depends on are kept (folding leaves
+  // unused constants behind).
+  std::vector<char> live(n, 0);
+  for (int32_t r : tape_.results_) live[r] = 1;
+  for (int i = n - 1; i >= 0; --i) {
+    if (!live[i] || code[i].op <= OpCode::kInput) continue;
+    live[code[i].a] = 1;
+    if (code[i].b >= 0) live[code[i].b] = 1;
+  }
   std::vector<char> varying(n, 0);
   for (int i = 0; i < n; ++i) {
     const Instruction& in = code[i];
@@ -154,7 +163,7 @@ Tape TapeBuilder::Finish() {
   reordered.reserve(n);
   for (int pass = 0; pass < 2; ++pass) {
     for (int i = 0; i < n; ++i) {
-      if (varying[i] != pass) continue;
+      if (!live[i] || varying[i] != pass) continue;
       new_index[i] = static_cast<int32_t>(reordered.size());
       reordered.push_back(code[i]);
     }

@@ -72,10 +72,11 @@ class Loader {
 
   // Entries of a table in file order (toml++ tables are sorted by key).
   std::vector<std::pair<std::string, const toml::node*>> Ordered(
-      const toml::table& table) const {
+      const toml::table& table) {
     std::vector<std::pair<std::string, const toml::node*>> entries;
     for (const auto& [key, node] : table) {
       entries.emplace_back(std::string(key.str()), &node);
+      key_position_[&node] = key.source().begin;
     }
     std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {
       const auto pa = a.second->source().begin, pb = b.second->source().begin;
@@ -91,23 +92,24 @@ class Loader {
     return node->as_table();
   }
 
-  void CheckName(const std::string& name, const toml::node& node,
+  void CheckName(const std::string& name, const toml::node& value,
                  const char* kind) {
+    const SourceLocation where = KeyOf(value);
     if (!IsIdentifier(name)) {
-      Fail(At(node), fmt::format("{} name '{}' is not an identifier (letters, "
+      Fail(where, fmt::format("{} name '{}' is not an identifier (letters, "
                                  "digits, '_', starting with a letter)",
                                  kind, name));
     }
     if (IsReservedName(name)) {
-      Fail(At(node), fmt::format("{} name '{}' is reserved (a function or "
+      Fail(where, fmt::format("{} name '{}' is reserved (a function or "
                                  "constant of the expression language)",
                                  kind, name));
     }
     if (auto it = kinds_.find(name); it != kinds_.end()) {
-      Fail(At(node), fmt::format("duplicate name '{}': already a {} (line {})",
+      Fail(where, fmt::format("duplicate name '{}': already a {} (line {})",
                                  name, it->second.first, it->second.second));
     }
-    kinds_[name] = {kind, static_cast<int>(node.source().begin.line)};
+    kinds_[name] = {kind, where.line};
   }
 
   // A symbol entry: a bare value or an inline table of known fields.
@@ -123,6 +125,12 @@ class Loader {
   std::string file_;
   std::vector<std::string> lines_;
   std::map<std::string, std::pair<std::string, int>> kinds_;
+  // Where the key of each value node is, for messages about the key.
+  std::map<const toml::node*, toml::source_position> key_position_;
+  SourceLocation KeyOf(const toml::node& node) const {
+    auto it = key_position_.find(&node);
+    return it == key_position_.end() ? At(node) : At(it->second);
+  }
 };
 
 SourceLocation Loader::InString(const toml::node& node, int offset) const {
@@ -186,7 +194,7 @@ Symbol Loader::ReadSymbol(const std::string& name, const toml::node& node,
       if (!s) Fail(At(*field), fmt::format("{} '{}': {} must be a string", kind, name, key));
       (key == "unit" ? symbol.unit : symbol.description) = *s;
     } else {
-      Fail(At(*field),
+      Fail(KeyOf(*field),
            fmt::format("{} '{}': unknown field '{}' (known: {}, unit, "
                        "description)",
                        kind, name, key, value_key),
@@ -230,7 +238,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
       "outputs"};
   for (const auto& [key, node] : Ordered(root)) {
     if (!kSections.count(key)) {
-      Fail(At(*node),
+      Fail(KeyOf(*node),
            fmt::format("unknown section '{}' (known: model, states, "
                        "parameters, inputs, definitions, equations, outputs)",
                        key),
@@ -243,7 +251,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
     for (const auto& [key, node] : Ordered(*model)) {
       auto s = node->value<std::string>();
       if ((key != "name" && key != "description")) {
-        Fail(At(*node), fmt::format("[model]: unknown field '{}' (known: name, "
+        Fail(KeyOf(*node), fmt::format("[model]: unknown field '{}' (known: name, "
                                     "description)",
                                     key));
       }
@@ -360,7 +368,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
     for (const auto& [name, node] : Ordered(*equations)) {
       auto index = info->FindState(name);
       if (!index) {
-        Fail(At(*node),
+        Fail(KeyOf(*node),
              fmt::format("equation for '{}', which is not a state", name),
              static_cast<int>(name.size()));
       }
@@ -374,7 +382,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
   for (size_t i = 0; i < info->states.size(); ++i) {
     if (equation_slot[i] < 0) {
       const toml::node* state = states->get(info->states[i].name);
-      Fail(At(*state),
+      Fail(KeyOf(*state),
            fmt::format("state '{}' has no equation in [equations]",
                        info->states[i].name),
            static_cast<int>(info->states[i].name.size()));
@@ -400,7 +408,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
             if (!s) Fail(At(*field), fmt::format("output '{}': {} must be a string", name, key));
             (key == "unit" ? symbol.unit : symbol.description) = *s;
           } else {
-            Fail(At(*field), fmt::format("output '{}': unknown field '{}' "
+            Fail(KeyOf(*field), fmt::format("output '{}': unknown field '{}' "
                                          "(known: expression, unit, "
                                          "description)",
                                          name, key));

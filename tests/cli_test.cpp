@@ -1,0 +1,196 @@
+// The command line as a user runs it: exit codes, messages, output files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result RunBifctl(const std::string& arguments) {
+  const std::string command = std::string(BIFCTL_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("bifctl_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+  static std::string Read(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliTest, HopfMainJobOnHp115WritesJsonAndCsv) {
+  const Result r = RunBifctl("hopf hp115 --param alpha --from 0.05 --to 0.6 --json " +
+                       Path("out.json") + " --csv " + Path("out.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("Hopf point HB1: alpha = 0.2753014971"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("supercritical"), std::string::npos);
+  EXPECT_NE(r.output.find("Sensitivity"), std::string::npos);
+  const auto j = nlohmann::json::parse(Read(Path("out.json")));
+  const auto& hopf = j["branches"][0]["normal_forms"][0];
+  EXPECT_EQ(hopf["type"], "HB");
+  EXPECT_NEAR(hopf["beta2"].get<double>(), -2.5548, 1e-4);
+  EXPECT_NEAR(hopf["mu_c"].get<double>(), 0.2753014971813611, 1e-12);
+  EXPECT_NEAR(hopf["r"]["beta"]["re"].get<double>(), 1.0, 1e-15);
+  // n3 row: beta2 linear in n3 with slope -0.639 (the math notes' figure).
+  bool found = false;
+  for (const auto& row : j["sensitivity"][0]) {
+    if (row["parameter"] == "n3") {
+      found = true;
+      EXPECT_NEAR(row["dbeta2"].get<double>(), -0.6389, 1e-3);
+      EXPECT_NEAR(row["d2beta2"].get<double>(), 0.0, 1e-4);
+      EXPECT_NEAR(row["dmu_c"].get<double>(), 0.0, 1e-12);
+    }
+  }
+  EXPECT_TRUE(found);
+  const std::string csv = Read(Path("out.csv"));
+  EXPECT_EQ(csv.rfind("index,type,alpha,beta,p,r,phi,norm", 0), 0u) << csv.substr(0, 80);
+  EXPECT_NE(csv.find(",HB,0.27530149718"), std::string::npos);
+}
+
+TEST_F(CliTest, SetAcceptsDegreesAndRefinesHopfNearAValue) {
+  const Result r = RunBifctl("hopf " + testing::SourcePath("models/hp115.toml") +
+                             " --param alpha --at 16deg --set n3=-10 --no-sensitivity");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("subcritical"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, InfoAndEquilibrium) {
+  Result r = RunBifctl("info hp115");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("qbar_factor"), std::string::npos);
+  r = RunBifctl("equilibrium brusselator --set a=2 --set b=3 --x0 x=1.5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("converged"), std::string::npos);
+  EXPECT_NE(r.output.find("1.5"), std::string::npos);  // y = b/a
+}
+
+TEST_F(CliTest, ContinueWithBranchSwitchingOnLorenz) {
+  const Result r = RunBifctl("continue lorenz --param rho --from 0.5 --to 30 --x0 x=0 "
+                       "--x0 y=0 --x0 z=0 --ds-max 0.5 --switch --json " +
+                       Path("l.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("BP1"), std::string::npos);
+  EXPECT_NE(r.output.find("pitchfork"), std::string::npos);
+  EXPECT_NE(r.output.find("Secondary branch"), std::string::npos);
+  const auto j = nlohmann::json::parse(Read(Path("l.json")));
+  ASSERT_GE(j["branches"].size(), 2u);
+  bool hopf = false;
+  for (const auto& b : j["branches"])
+    for (const auto& nf : b["normal_forms"])
+      if (nf["type"] == "HB") {
+        hopf = true;
+        EXPECT_NEAR(nf["mu_c"].get<double>(), 470.0 / 19.0, 1e-9);
+      }
+  EXPECT_TRUE(hopf);
+}
+
+struct BadInput {
+  const char* arguments;
+  int exit_code;
+  const char* message_part;
+};
+
+class CliErrors : public CliTest, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(CliErrors, ClearMessageExitCodeAndNoOutputFile) {
+  const BadInput& bad = GetParam();
+  const std::string json = Path("out.json");
+  std::ofstream(json) << "previous contents";
+  std::string arguments = bad.arguments;
+  const size_t dir = arguments.find("DIR/");
+  if (dir != std::string::npos) arguments.replace(dir, 4, dir_.string() + "/");
+  const Result r = RunBifctl(arguments + " --json " + json);
+  EXPECT_EQ(r.exit_code, bad.exit_code) << r.output;
+  EXPECT_NE(r.output.find(bad.message_part), std::string::npos) << r.output;
+  EXPECT_EQ(Read(json), "previous contents");  // never half-written
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) files += entry.is_regular_file();
+  EXPECT_LE(files, 2);  // out.json and possibly the model; no temporaries
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Messages, CliErrors,
+    ::testing::Values(
+        BadInput{"equilibrium hp115 --set nosuch=1", 2, "unknown parameter 'nosuch'"},
+        BadInput{"equilibrium hp115 --set alpha=fast", 2, "'fast' is not a number"},
+        BadInput{"equilibrium hp115 --x0 bta=0.1", 2, "unknown state 'bta'"},
+        BadInput{"equilibrium hp115 --set beta=0.1", 2, "is a state, not a parameter"},
+        BadInput{"equilibrium no_such_model", 2, "not a built-in model"},
+        BadInput{"continue hp115 --param nosuch --to 1", 2, "unknown parameter"},
+        BadInput{"continue hp115 --param alpha --from 0.1 --to 0.1", 2, "must differ"},
+        BadInput{"continue hp115 --param alpha --to 0.5 --ds 1", 2, "initial step"},
+        BadInput{"continue hp115 --param alpha", 2, "--to is required"},
+        BadInput{"hopf hp115 --param alpha", 2, "needs --to"},
+        BadInput{"frobnicate hp115", 2, "error"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) {
+      std::string name;
+      for (char c : std::string(info.param.message_part))
+        name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return name + "_" + std::to_string(info.index);
+    });
+
+TEST_F(CliTest, MalformedModelFileNamesLineAndColumn) {
+  const std::string model = Write("bad.toml",
+                                  "[states]\nx = 0\n[equations]\nx = \"2*y\"\n");
+  const Result r = RunBifctl("equilibrium " + model);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("bad.toml:4:8: error: unknown symbol 'y'"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("x = \"2*y\""), std::string::npos);  // the offending line
+}
+
+TEST_F(CliTest, NumericalFailureExitsWithOneAndReason) {
+  const std::string model = Write("noroot.toml",
+                                  "[states]\nx = 0.5\n[equations]\nx = \"x^2 + 1\"\n");
+  const Result r = RunBifctl("equilibrium " + model);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("NOT converged"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, NonFiniteStartIsBadInput) {
+  const std::string model = Write("nan.toml",
+                                  "[states]\nx = -1\n[equations]\nx = \"log(x)\"\n");
+  const Result r = RunBifctl("equilibrium " + model);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("the equation for 'x' evaluates to NaN at the starting point"),
+            std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace bifctl

@@ -1,0 +1,177 @@
+#include "bifctl/model/text_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "bifctl/model/builtin.hpp"
+#include "bifctl/model/errors.hpp"
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+using testing::ModelFromText;
+using testing::SourcePath;
+
+TEST(TextModel, LoadsSymbolsInFileOrderWithUnits) {
+  auto model = ModelFromText(R"toml(
+[model]
+name = "demo"
+description = "a demo"
+[states]
+zeta = { unit = "m", initial = 0.5, description = "first" }
+alpha = 1.5
+[parameters]
+k = { value = "15deg", unit = "rad" }
+c = 2
+[inputs]
+u = { unit = "N" }
+[definitions]
+b = "a2 + 1"
+a2 = "k*c"
+[equations]
+alpha = "-alpha + u"
+zeta = "b*zeta"
+[outputs]
+twice = "2*zeta + b"
+)toml");
+  const ModelInfo& info = model->info();
+  EXPECT_EQ(info.name, "demo");
+  ASSERT_EQ(info.state_count(), 2);
+  EXPECT_EQ(info.states[0].name, "zeta");  // file order, not sorted
+  EXPECT_EQ(info.states[0].unit, "m");
+  EXPECT_DOUBLE_EQ(info.states[0].value, 0.5);
+  EXPECT_DOUBLE_EQ(info.states[1].value, 1.5);
+  EXPECT_NEAR(info.parameters[0].value, 15 * M_PI / 180, 1e-15);
+  EXPECT_EQ(info.inputs[0].unit, "N");
+  const double x[2] = {2.0, 3.0}, p[2] = {0.25, 2.0}, u[1] = {0.75};
+  double f[2], y[1];
+  model->Evaluate(x, p, u, f);
+  EXPECT_DOUBLE_EQ(f[0], (0.25 * 2 + 1) * 2.0);  // definitions in dependency order
+  EXPECT_DOUBLE_EQ(f[1], -3.0 + 0.75);
+  ASSERT_TRUE(model->has_outputs());
+  model->EvaluateOutputs(x, p, u, y);
+  EXPECT_DOUBLE_EQ(y[0], 4.0 + 1.5);
+}
+
+TEST(TextModel, ParameterCacheFollowsParameterChanges) {
+  auto model = ModelFromText(R"toml(
+[states]
+x = 0
+[parameters]
+a = 1
+[equations]
+x = "sin(a)*x"
+)toml");
+  const double x[1] = {2.0};
+  double f[1];
+  for (double a : {0.1, 0.2, 0.2, 0.3}) {
+    model->Evaluate(x, &a, nullptr, f);
+    EXPECT_DOUBLE_EQ(f[0], std::sin(a) * 2.0);
+  }
+}
+
+// The text HP115 model and the built-in C++ one are the same equations.
+TEST(TextModel, Hp115FileMatchesBuiltinModel) {
+  auto text = TextModel::LoadFile(SourcePath("models/hp115.toml"));
+  auto builtin = LoadModel("hp115");
+  ASSERT_EQ(text->info().parameter_count(), builtin->info().parameter_count());
+  for (int i = 0; i < text->info().parameter_count(); ++i) {
+    EXPECT_EQ(text->info().parameters[i].name, builtin->info().parameters[i].name);
+    EXPECT_DOUBLE_EQ(text->info().parameters[i].value,
+                     builtin->info().parameters[i].value);
+  }
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  std::vector<double> p = text->info().DefaultParameters();
+  for (int trial = 0; trial < 20; ++trial) {
+    double x[4], u[2] = {0.01 * d(rng), 0.01 * d(rng)}, f1[4], f2[4];
+    for (double& v : x) v = d(rng);
+    p[0] = 0.3 + 0.2 * d(rng);
+    text->Evaluate(x, p.data(), u, f1);
+    builtin->Evaluate(x, p.data(), u, f2);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(f1[i], f2[i], 1e-13 * (1 + std::abs(f2[i])));
+  }
+}
+
+// Each malformed model gets its own message with file, line and column.
+struct BadModel {
+  const char* name;
+  const char* text;
+  const char* location;  // "line:column"
+  const char* message_part;
+};
+
+class TextModelErrors : public ::testing::TestWithParam<BadModel> {};
+
+TEST_P(TextModelErrors, NameFileLineColumnAndText) {
+  const BadModel& bad = GetParam();
+  try {
+    TextModel::LoadString(bad.text, "bad.toml");
+    FAIL() << "no error for " << bad.name;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(std::string("bad.toml:") + bad.location + ":"), std::string::npos)
+        << bad.name << ": " << what;
+    EXPECT_NE(what.find(bad.message_part), std::string::npos) << bad.name << ": " << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Messages, TextModelErrors,
+    ::testing::Values(
+        BadModel{"toml syntax", "[states]\nx = = 1\n", "2:5", "bad.toml"},
+        BadModel{"unknown symbol",
+                 "[states]\nbeta = 0\n[equations]\nbeta = \"-bta\"\n", "4:10",
+                 "unknown symbol 'bta' (did you mean 'beta'?)"},
+        BadModel{"syntax in equation",
+                 "[states]\nx = 0\n[equations]\nx = \"1 + * x\"\n", "4:10",
+                 "unexpected '*'"},
+        BadModel{"wrong arity",
+                 "[states]\nx = 0\n[equations]\nx = \"2*atan2(x)\"\n", "4:8",
+                 "takes 2 arguments"},
+        BadModel{"duplicate name",
+                 "[states]\nx = 0\n[parameters]\nx = 1\n[equations]\nx = \"x\"\n",
+                 "4:1", "duplicate name 'x': already a state (line 2)"},
+        BadModel{"state without equation",
+                 "[states]\nx = 0\ny = 0\n[equations]\nx = \"y\"\n", "3:1",
+                 "state 'y' has no equation"},
+        BadModel{"equation for unknown state",
+                 "[states]\nx = 0\n[equations]\nx = \"x\"\nz = \"1\"\n", "5:1",
+                 "equation for 'z', which is not a state"},
+        BadModel{"non-numeric value",
+                 "[states]\nx = 0\n[parameters]\nk = \"fast\"\n[equations]\nx = \"k\"\n",
+                 "4:5", "parameter 'k': 'fast' is not a number"},
+        BadModel{"definition cycle",
+                 "[states]\nx = 0\n[definitions]\na = \"b\"\nb = \"a + x\"\n"
+                 "[equations]\nx = \"a\"\n",
+                 "4:5", "definitions form a cycle: a -> b -> a"},
+        BadModel{"reserved name",
+                 "[states]\nsin = 0\n[equations]\nsin = \"1\"\n", "2:1",
+                 "reserved"},
+        BadModel{"unknown field",
+                 "[states]\nx = { initial = 0, unit = \"m\", colour = 1 }\n"
+                 "[equations]\nx = \"1\"\n",
+                 "2:32", "unknown field 'colour'"},
+        BadModel{"unknown section",
+                 "[states]\nx = 0\n[equation]\nx = \"1\"\n", "3:2",
+                 "unknown section 'equation'"},
+        BadModel{"no states", "[parameters]\nk = 1\n", "1:1", "no [states]"},
+        BadModel{"multi-line expression",
+                 "[states]\nx = 0\n[equations]\nx = \"\"\"\n1 +\n  2 * unknownthing\"\"\"\n",
+                 "6:7", "unknown symbol 'unknownthing'"}),
+    [](const ::testing::TestParamInfo<BadModel>& info) {
+      std::string name;
+      for (char c : std::string(info.param.name))
+        name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+      return name;
+    });
+
+TEST(TextModel, MissingFileIsAnInputError) {
+  EXPECT_THROW(TextModel::LoadFile("/nonexistent/model.toml"), InputError);
+  EXPECT_THROW(LoadModel("no-such-model"), InputError);
+}
+
+}  // namespace
+}  // namespace bifctl
