@@ -68,7 +68,52 @@ int32_t TapeBuilder::Emit(const Instruction& raw) {
   const int32_t slot = static_cast<int32_t>(tape_.code_.size());
   tape_.code_.push_back(in);
   memo_.emplace(key, slot);
+  const bool varying =
+      in.op == OpCode::kState || in.op == OpCode::kInput ||
+      (in.op > OpCode::kInput &&
+       (varying_[in.a] || (in.b >= 0 && varying_[in.b])));
+  varying_.push_back(varying);
   return slot;
+}
+
+int32_t TapeBuilder::CompileProduct(const Expression& e,
+                                    const SymbolResolver& resolve) {
+  // Flatten the chain of * and / into numerator and denominator factors.
+  std::vector<std::pair<const Expression*, bool>> factors;  // (factor, divide)
+  std::function<void(const Expression&, bool)> collect = [&](const Expression& x,
+                                                             bool divide) {
+    if (x.kind == Expression::Kind::kBinary && (x.op == '*' || x.op == '/')) {
+      collect(*x.args[0], divide);
+      collect(*x.args[1], x.op == '/' ? !divide : divide);
+    } else {
+      factors.emplace_back(&x, divide);
+    }
+  };
+  collect(e, false);
+  // slots[varying][divide]
+  std::vector<int32_t> groups[2][2];
+  for (const auto& [factor, divide] : factors) {
+    const int32_t slot = Compile(*factor, resolve);
+    groups[Varying(slot)][divide].push_back(slot);
+  }
+  auto product = [&](const std::vector<int32_t>& slots) -> int32_t {
+    if (slots.empty()) return -1;
+    int32_t acc = slots[0];
+    for (size_t i = 1; i < slots.size(); ++i)
+      acc = Emit({OpCode::kMul, acc, slots[i]});
+    return acc;
+  };
+  auto quotient = [&](int32_t num, int32_t den) -> int32_t {
+    if (den < 0) return num;
+    if (num < 0) num = Emit({OpCode::kConst, -1, -1, 0, 1.0});
+    return Emit({OpCode::kDiv, num, den});
+  };
+  const int32_t fixed = quotient(product(groups[0][0]), product(groups[0][1]));
+  const int32_t varying_num = product(groups[1][0]);
+  const int32_t varying_den = product(groups[1][1]);
+  int32_t result = varying_num;
+  if (fixed >= 0) result = result < 0 ? fixed : Emit({OpCode::kMul, fixed, result});
+  return quotient(result, varying_den);
 }
 
 int32_t TapeBuilder::Compile(const Expression& e,
@@ -94,6 +139,7 @@ int32_t TapeBuilder::Compile(const Expression& e,
     case Kind::kUnary:
       return Emit({OpCode::kNeg, Compile(*e.args[0], resolve)});
     case Kind::kBinary: {
+      if (e.op == '*' || e.op == '/') return CompileProduct(e, resolve);
       const int32_t a = Compile(*e.args[0], resolve);
       if (e.op == '^') {
         // Integer exponents use repeated multiplication: exact at a = 0
@@ -121,8 +167,6 @@ int32_t TapeBuilder::Compile(const Expression& e,
       switch (e.op) {
         case '+': return Emit({OpCode::kAdd, a, b});
         case '-': return Emit({OpCode::kSub, a, b});
-        case '*': return Emit({OpCode::kMul, a, b});
-        case '/': return Emit({OpCode::kDiv, a, b});
       }
       break;
     }
@@ -179,6 +223,7 @@ Tape TapeBuilder::Finish() {
   tape_.code_ = std::move(reordered);
   tape_.id_ = next_tape_id.fetch_add(1);
   memo_.clear();
+  varying_.clear();
   return std::move(tape_);
 }
 

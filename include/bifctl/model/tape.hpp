@@ -96,6 +96,11 @@ class TapeBuilder {
 
  private:
   int32_t Emit(const Instruction& in);
+  // Products and quotients are regrouped so that factors depending on
+  // parameters only are combined once (and cached), e.g. (c*p*s)/V becomes
+  // (c*s/V)*p: a few ulps of difference, one division less per call.
+  int32_t CompileProduct(const Expression& e, const SymbolResolver& resolve);
+  bool Varying(int32_t slot) const { return varying_[slot] != 0; }
   bool IsConst(int32_t slot) const {
     return tape_.code_[slot].op == OpCode::kConst;
   }
@@ -111,6 +116,7 @@ class TapeBuilder {
   };
   Tape tape_;
   std::unordered_map<Key, int32_t, KeyHash> memo_;
+  std::vector<char> varying_;  // slot depends on a state or an input
 };
 
 template <class T>
