@@ -1,0 +1,57 @@
+// Options and set-up shared by the analysis commands.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bifctl/continuation/continuation.hpp"
+#include "bifctl/model/derivatives.hpp"
+#include "bifctl/model/model.hpp"
+
+namespace bifctl {
+
+// MODEL, --set, --x0, --input, --json, --csv.
+struct CommonArgs {
+  std::string model;
+  std::vector<std::string> sets;
+  std::vector<std::string> x0;
+  std::vector<std::string> inputs;
+  std::string json_path;
+  std::string csv_path;
+};
+void AddCommonOptions(CLI::App* cmd, CommonArgs* args, bool with_csv);
+
+// --param, --from, --to and the continuation controls.
+struct BranchArgs {
+  std::string parameter;
+  std::string from;
+  std::string to;
+  double ds = 0.01, ds_min = 1e-8, ds_max = 0.05;
+  int max_steps = 2000;
+  double max_norm = 1e6;
+  bool no_detect = false;
+  bool switch_branches = false;
+  int every = 0;
+};
+void AddBranchOptions(CLI::App* cmd, BranchArgs* args, bool to_required);
+
+// A number or angle ("15deg") given to `option`; InputError otherwise.
+double ParseOptionValue(const std::string& text, const std::string& option);
+
+// The model and the operating point the options describe.
+struct Setup {
+  ModelPtr model;
+  OperatingPoint at;
+};
+Setup PrepareModel(const CommonArgs& args);
+
+ContinuationOptions MakeContinuationOptions(const BranchArgs& args, double from,
+                                            double to);
+
+// Writes --json and --csv (atomically) once everything is computed.
+void WriteOutputs(const CommonArgs& args, const nlohmann::json& json,
+                  const std::string& csv);
+
+}  // namespace bifctl

@@ -1,0 +1,241 @@
+// bifctl continue / bifctl hopf: a branch of equilibria with its special
+// points, their normal forms, and (hopf) the sensitivity tables.
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/bifurcation/sensitivity.hpp"
+#include "bifctl/bifurcation/stationary.hpp"
+#include "bifctl/cli/command.hpp"
+#include "bifctl/cli/common.hpp"
+#include "bifctl/io/json.hpp"
+#include "bifctl/io/text.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+namespace {
+
+using nlohmann::json;
+
+// The main branch, and with --switch the two halves of the other branch at
+// each branch point.
+std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b,
+                                    int parameter, double* from_out) {
+  OperatingPoint start = s.at;
+  const double from =
+      b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
+  const double to = ParseOptionValue(b.to, "--to");
+  start.p[parameter] = from;
+  *from_out = from;
+  const ContinuationOptions options = MakeContinuationOptions(b, from, to);
+  std::vector<Branch> branches;
+  branches.push_back(Continue(s.model, start, parameter, options));
+  if (!b.switch_branches) return branches;
+  const Branch& main = branches.front();
+  for (int index : std::vector<int>(main.special)) {
+    if (main.points[index].type != PointType::kBranchPoint) continue;
+    const Eigen::VectorXd t = BranchSwitchTangent(*s.model, main, index);
+    const OperatingPoint bp = main.At(index);
+    const int n = static_cast<int>(bp.x.size());
+    for (int sign : {+1, -1}) {
+      // Start a little off the branch point, along the new tangent.
+      OperatingPoint off = bp;
+      const double h = 10 * options.initial_step;
+      off.x += sign * h * t.head(n);
+      off.p[parameter] += sign * h * t[n];
+      if (off.p[parameter] < options.parameter_min ||
+          off.p[parameter] > options.parameter_max)
+        continue;
+      try {
+        branches.push_back(
+            Continue(s.model, off, parameter, options, Eigen::VectorXd(sign * t)));
+      } catch (const NumericalError&) {
+        // No equilibrium there: that half of the branch is absent.
+      }
+    }
+  }
+  return branches;
+}
+
+struct SpecialAnalysis {
+  std::string text;
+  json normal_forms = json::array();
+  std::vector<HopfNormalForm> hopf;
+};
+
+// Normal forms at every special point; `full` prints the complete blocks.
+SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
+                                     int normalise, bool full, int* hopf_count) {
+  SpecialAnalysis a;
+  const ModelInfo& info = model.info();
+  int folds = 0, branch_points = 0;
+  for (int index : branch.special) {
+    const BranchPoint& p = branch.points[index];
+    try {
+      json j;
+      std::string label;
+      if (p.type == PointType::kHopf) {
+        HopfOptions ho;
+        ho.normalise_component = normalise;
+        const HopfNormalForm h =
+            ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
+        label = fmt::format("HB{}", ++*hopf_count);
+        a.text += full ? "\n" + FormatHopf(info, h, label)
+                       : fmt::format("  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
+                                     "{:.8g}  ({})\n",
+                                     label, h.parameter_name, h.mu_c, h.omega, h.beta2,
+                                     h.supercritical() ? "supercritical" : "subcritical");
+        j = ToJson(info, h);
+        a.hopf.push_back(h);
+      } else if (p.type == PointType::kFold) {
+        const FoldNormalForm f =
+            ComputeFoldNormalForm(model, branch.At(index), branch.parameter, normalise);
+        label = fmt::format("LP{}", ++folds);
+        a.text += full ? "\n" + FormatFold(info, f, label)
+                       : fmt::format("  {:<5} {} = {:.12g}  l Q0(r,r) = {:.8g}  l f_mu = "
+                                     "{:.8g}\n",
+                                     label, f.parameter_name, f.mu_c, f.l_q0_rr, f.l_f_mu);
+        j = ToJson(info, f);
+      } else if (p.type == PointType::kBranchPoint) {
+        const BranchPointNormalForm b =
+            ComputeBranchPointNormalForm(model, branch, index, normalise);
+        label = fmt::format("BP{}", ++branch_points);
+        std::string coefficients = fmt::format("beta1 = {:.8g}", b.beta1);
+        if (b.kind == BranchPointKind::kPitchfork)
+          coefficients += fmt::format(", beta2 = {:.8g}", b.beta2);
+        a.text += full ? "\n" + FormatBranchPoint(info, b, label)
+                       : fmt::format("  {:<5} {} = {:.12g}  {}  {}\n", label,
+                                     b.parameter_name, b.mu_c, ToString(b.kind),
+                                     coefficients);
+        j = ToJson(info, b);
+      } else {
+        continue;
+      }
+      j["label"] = label;
+      j["index"] = index;
+      a.normal_forms.push_back(j);
+    } catch (const NumericalError& e) {
+      a.text += fmt::format("  {} at {} = {:.12g}: normal form not computed: {}\n",
+                            ToString(p.type), branch.parameter_name, p.parameter,
+                            e.what());
+    }
+  }
+  return a;
+}
+
+class BranchCommand : public Command {
+ public:
+  explicit BranchCommand(bool hopf) : hopf_(hopf) {}
+
+  CLI::App* Add(CLI::App& app) override {
+    CLI::App* cmd =
+        hopf_ ? app.add_subcommand("hopf",
+                                   "find Hopf points along a branch and compute "
+                                   "their normal forms and sensitivities")
+              : app.add_subcommand("continue",
+                                   "continue a branch of equilibria in one parameter");
+    AddCommonOptions(cmd, &args_, true);
+    AddBranchOptions(cmd, &branch_, !hopf_);
+    cmd->add_option("--normalise", normalise_,
+                    "state with r_k = 1 in the eigenvectors (default: the first)");
+    if (hopf_) {
+      cmd->add_option("--at", at_,
+                      "refine a Hopf point near this parameter value instead "
+                      "of continuing");
+      cmd->add_flag("--no-sensitivity", no_sensitivity_,
+                    "skip the table of sensitivities to every parameter");
+    }
+    return cmd;
+  }
+
+  int Run(std::ostream& out, std::ostream& err) override {
+    const Setup s = PrepareModel(args_);
+    const ModelInfo& info = s.model->info();
+    const int parameter = info.ParameterIndex(branch_.parameter);
+    const int normalise = normalise_.empty() ? 0 : info.StateIndex(normalise_);
+    HopfOptions hopf_options;
+    hopf_options.normalise_component = normalise;
+
+    if (hopf_ && !at_.empty()) {
+      OperatingPoint at = s.at;
+      at.p[parameter] = ParseOptionValue(at_, "--at");
+      const HopfNormalForm h = ComputeHopfNormalForm(*s.model, at, parameter, hopf_options);
+      out << FormatHopf(info, h, "HB1");
+      json j = {{"model", ToJson(info)}, {"hopf_points", json::array({ToJson(info, h)})}};
+      if (!no_sensitivity_) {
+        const auto rows = ComputeHopfSensitivities(*s.model, h, hopf_options);
+        out << "\n" << FormatSensitivity(h, rows);
+        j["sensitivity"] = ToJson(rows);
+      }
+      WriteOutputs(args_, j, "");
+      return 0;
+    }
+    if (branch_.to.empty()) {
+      throw InputError("hopf needs --to (continue from --from to --to) or --at "
+                       "(refine near a value)");
+    }
+
+    double from = 0.0;
+    const std::vector<Branch> branches = ComputeBranches(s, branch_, parameter, &from);
+    const std::string model_text = FormatModel(*s.model);
+    out << model_text.substr(0, model_text.find('\n') + 1);
+    json branch_json = json::array();
+    int hopf_count = 0;
+    std::vector<HopfNormalForm> hopf_points;
+    for (size_t k = 0; k < branches.size(); ++k) {
+      const Branch& b = branches[k];
+      out << "\n"
+          << (k == 0 ? "" : fmt::format("Secondary branch {}: ", k))
+          << FormatBranch(info, b, branch_.every);
+      SpecialAnalysis a = AnalyseSpecialPoints(*s.model, b, normalise, hopf_, &hopf_count);
+      if (b.special.empty()) {
+        out << "  no bifurcation points on this branch\n";
+      } else {
+        out << (hopf_ ? "" : "\nSpecial points:\n") << a.text;
+      }
+      json bj = ToJson(info, b);
+      bj["normal_forms"] = a.normal_forms;
+      branch_json.push_back(bj);
+      hopf_points.insert(hopf_points.end(), a.hopf.begin(), a.hopf.end());
+    }
+    json j = {{"model", ToJson(info)}, {"branches", branch_json}};
+    if (hopf_ && hopf_points.empty()) {
+      out << fmt::format("\nNo Hopf point between {} = {} and {}.\n", branch_.parameter,
+                         from, branch_.to);
+    } else if (hopf_ && !no_sensitivity_) {
+      json sensitivity = json::array();
+      for (const auto& h : hopf_points) {
+        const auto rows = ComputeHopfSensitivities(*s.model, h, hopf_options);
+        out << "\n" << FormatSensitivity(h, rows);
+        sensitivity.push_back(ToJson(rows));
+      }
+      j["sensitivity"] = sensitivity;
+    }
+    WriteOutputs(args_, j, BranchToCsv(info, branches.front()));
+    const Branch& main = branches.front();
+    if (main.termination == ContinuationTermination::kStepTooSmall ||
+        main.termination == ContinuationTermination::kSingular) {
+      err << "error: the branch stopped early: " << main.message << "\n";
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  bool hopf_;
+  CommonArgs args_;
+  BranchArgs branch_;
+  std::string normalise_;
+  std::string at_;
+  bool no_sensitivity_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeContinueCommand() {
+  return std::make_unique<BranchCommand>(false);
+}
+std::unique_ptr<Command> MakeHopfCommand() { return std::make_unique<BranchCommand>(true); }
+
+}  // namespace bifctl

@@ -1,0 +1,14 @@
+#include "bifctl/cli/command.hpp"
+
+namespace bifctl {
+
+std::vector<std::unique_ptr<Command>> MakeCommands() {
+  std::vector<std::unique_ptr<Command>> commands;
+  commands.push_back(MakeInfoCommand());
+  commands.push_back(MakeEquilibriumCommand());
+  commands.push_back(MakeContinueCommand());
+  commands.push_back(MakeHopfCommand());
+  return commands;
+}
+
+}  // namespace bifctl
