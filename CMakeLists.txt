@@ -18,11 +18,26 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 
+# The built-in models' model files, compiled in: closed-loop models derived
+# from a built-in model are written from this text.
+set(BIFCTL_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(BIFCTL_BUILTIN_TEXT "")
+foreach(name hp115 lorenz brusselator)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/models/${name}.toml text)
+  string(APPEND BIFCTL_BUILTIN_TEXT
+    "    {\"${name}\", R\"bifctl_toml(${text})bifctl_toml\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+               ${CMAKE_CURRENT_SOURCE_DIR}/models/${name}.toml)
+endforeach()
+file(WRITE ${BIFCTL_GENERATED}/builtin_model_text.inc.tmp "${BIFCTL_BUILTIN_TEXT}")
+configure_file(${BIFCTL_GENERATED}/builtin_model_text.inc.tmp
+               ${BIFCTL_GENERATED}/builtin_model_text.inc COPYONLY)
+
 file(GLOB_RECURSE BIFCTL_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
 add_library(bifctl_lib ${BIFCTL_SOURCES})
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
-target_include_directories(bifctl_lib PUBLIC include)
+target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
 target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt
                       nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11)

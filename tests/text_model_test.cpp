@@ -95,6 +95,39 @@ TEST(TextModel, Hp115FileMatchesBuiltinModel) {
   }
 }
 
+// Every built-in C++ model has a compiled-in model file with the same
+// equations (closed-loop models are written from it).
+TEST(TextModel, BuiltinModelFilesMatchTheirCppModels) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (const std::string& name : BuiltinModelNames()) {
+    const auto text = BuiltinModelText(name);
+    ASSERT_TRUE(text.has_value()) << name;
+    auto from_text = TextModel::LoadString(*text, name + ".toml");
+    auto builtin = LoadModel(name);
+    const ModelInfo& a = from_text->info();
+    const ModelInfo& b = builtin->info();
+    ASSERT_EQ(a.state_count(), b.state_count()) << name;
+    ASSERT_EQ(a.parameter_count(), b.parameter_count()) << name;
+    ASSERT_EQ(a.input_count(), b.input_count()) << name;
+    for (int i = 0; i < a.state_count(); ++i) EXPECT_EQ(a.states[i].name, b.states[i].name);
+    for (int i = 0; i < a.parameter_count(); ++i) {
+      EXPECT_EQ(a.parameters[i].name, b.parameters[i].name);
+      EXPECT_DOUBLE_EQ(a.parameters[i].value, b.parameters[i].value);
+    }
+    for (int trial = 0; trial < 10; ++trial) {
+      std::vector<double> x(a.state_count()), u(a.input_count(), 0.01 * d(rng));
+      std::vector<double> p = a.DefaultParameters(), f1(x.size()), f2(x.size());
+      for (double& v : x) v = d(rng);
+      for (double& v : p) v *= 1 + 0.1 * d(rng);
+      from_text->Evaluate(x.data(), p.data(), u.data(), f1.data());
+      builtin->Evaluate(x.data(), p.data(), u.data(), f2.data());
+      for (size_t i = 0; i < x.size(); ++i)
+        EXPECT_NEAR(f1[i], f2[i], 1e-13 * (1 + std::abs(f2[i]))) << name;
+    }
+  }
+}
+
 // Each malformed model gets its own message with file, line and column.
 struct BadModel {
   const char* name;

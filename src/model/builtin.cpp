@@ -123,6 +123,15 @@ void BrusselatorModel::Rhs(const T* x, const T* p, const T*, T* f) const {
   f[1] = p[1] * x[0] - x2y;
 }
 
+std::optional<std::string> BuiltinModelText(const std::string& name) {
+  static const std::pair<const char*, const char*> kText[] = {
+#include "builtin_model_text.inc"
+  };
+  for (const auto& [builtin, text] : kText)
+    if (name == builtin) return std::string(text);
+  return std::nullopt;
+}
+
 std::vector<std::string> BuiltinModelNames() {
   return {"hp115", "lorenz", "brusselator"};
 }

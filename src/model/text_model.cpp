@@ -42,8 +42,7 @@ class Loader {
     for (std::string line; std::getline(in, line);) lines_.push_back(line);
   }
 
-  void Load(ModelInfo* info, Tape* equations,
-            Tape* outputs, std::vector<std::string>* equation_text);
+  void Load(ModelSource* source, Tape* equations, Tape* outputs);
 
  private:
   SourceLocation At(const toml::source_position& pos) const {
@@ -225,8 +224,9 @@ std::unique_ptr<Expression> Loader::ReadExpression(const toml::node& node,
   }
 }
 
-void Loader::Load(ModelInfo* info, Tape* equation_tape,
-                  Tape* output_tape, std::vector<std::string>* text_out) {
+void Loader::Load(ModelSource* source, Tape* equation_tape,
+                  Tape* output_tape) {
+  ModelInfo* info = &source->info;
   toml::table root;
   try {
     root = toml::parse(text_, file_);
@@ -295,6 +295,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
       CheckName(name, *node, "definition");
       Definition d{name, node, nullptr, ""};
       d.expression = ReadExpression(*node, fmt::format("definition '{}'", name), &d.text);
+      source->definitions.push_back({name, d.text, "", ""});
       definition_index[name] = definitions.size();
       definitions.push_back(std::move(d));
     }
@@ -363,7 +364,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
   // Equations: exactly one per state.
   const toml::table* equations = Section(root, "equations");
   std::vector<int32_t> equation_slot(info->states.size(), -1);
-  text_out->assign(info->states.size(), "");
+  source->equations.assign(info->states.size(), "");
   if (equations) {
     for (const auto& [name, node] : Ordered(*equations)) {
       auto index = info->FindState(name);
@@ -376,7 +377,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
       auto e = ReadExpression(*node, fmt::format("equation for '{}'", name), &text);
       equation_slot[*index] = builder.Compile(
           *e, [&](const Expression& s) { return resolve(s, *node, text); });
-      (*text_out)[*index] = fmt::format("{}' = {}", name, text);
+      source->equations[*index] = text;
     }
   }
   for (size_t i = 0; i < info->states.size(); ++i) {
@@ -444,6 +445,7 @@ void Loader::Load(ModelInfo* info, Tape* equation_tape,
             return output_resolve(s, *expression_node);
           }));
       info->outputs.push_back(symbol);
+      source->outputs.push_back({name, text, symbol.unit, symbol.description});
     }
     *output_tape = output_builder.Finish();
   }
@@ -463,8 +465,7 @@ std::shared_ptr<TextModel> TextModel::LoadString(
     const std::string& text, const std::string& source_name) {
   auto model = std::shared_ptr<TextModel>(new TextModel());
   Loader loader(text, source_name);
-  loader.Load(&model->info_, &model->equation_tape_, &model->output_tape_,
-              &model->equations_);
+  loader.Load(&model->source_, &model->equation_tape_, &model->output_tape_);
   model->text_ = text;
   return model;
 }
@@ -488,7 +489,7 @@ void TextModel::EvaluateGeneric(const T* x, const T* p, const T* u,
 
 void TextModel::Evaluate(const double* x, const double* p, const double* u,
                          double* f) const {
-  equation_tape_.RunCached(x, p, u, info_.parameter_count(), f);
+  equation_tape_.RunCached(x, p, u, source_.info.parameter_count(), f);
 }
 void TextModel::Evaluate(const Dual* x, const Dual* p, const Dual* u,
                          Dual* f) const {
@@ -501,6 +502,14 @@ void TextModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
 void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p,
                          const ComplexJet3* u, ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
+}
+
+std::vector<std::string> TextModel::EquationText() const {
+  std::vector<std::string> lines;
+  for (size_t i = 0; i < source_.equations.size(); ++i)
+    lines.push_back(fmt::format("{}' = {}", source_.info.states[i].name,
+                                source_.equations[i]));
+  return lines;
 }
 
 void TextModel::EvaluateOutputs(const double* x, const double* p,

@@ -2,6 +2,7 @@
 // turns a MODEL argument (built-in name or file path) into a model.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct BrusselatorModel {
 };
 
 std::vector<std::string> BuiltinModelNames();
+
+// The model file of a built-in model (models/NAME.toml, compiled in), or
+// nullopt. Closed-loop models derived from a built-in model start from it.
+std::optional<std::string> BuiltinModelText(const std::string& name);
 
 // A built-in name ("hp115", "lorenz", "brusselator") or a model file path.
 // InputError when neither.

@@ -9,6 +9,23 @@
 
 namespace bifctl {
 
+// A named expression of a model file (a definition or an output).
+struct NamedExpression {
+  std::string name;
+  std::string expression;
+  std::string unit;
+  std::string description;
+};
+
+// Everything a model file says, in file order: enough to write it back
+// (model_writer.hpp) and to derive new models from it (closed loops).
+struct ModelSource {
+  ModelInfo info;
+  std::vector<NamedExpression> definitions;
+  std::vector<std::string> equations;  // one per state, same order
+  std::vector<NamedExpression> outputs;
+};
+
 class TextModel final : public Model {
  public:
   // Throws InputError naming file, line, column and the offending text.
@@ -17,7 +34,7 @@ class TextModel final : public Model {
   static std::shared_ptr<TextModel> LoadString(const std::string& text,
                                                const std::string& source_name);
 
-  const ModelInfo& info() const override { return info_; }
+  const ModelInfo& info() const override { return source_.info; }
   void Evaluate(const double* x, const double* p, const double* u,
                 double* f) const override;
   void Evaluate(const Dual* x, const Dual* p, const Dual* u,
@@ -26,23 +43,23 @@ class TextModel final : public Model {
                 Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
                 const ComplexJet3* u, ComplexJet3* f) const override;
-  bool has_outputs() const override { return !info_.outputs.empty(); }
+  bool has_outputs() const override { return !source_.info.outputs.empty(); }
   void EvaluateOutputs(const double* x, const double* p, const double* u,
                        double* y) const override;
-  std::vector<std::string> EquationText() const override { return equations_; }
+  std::vector<std::string> EquationText() const override;
 
-  // The model file text it was loaded from.
+  // The model file text it was loaded from, and what it says.
   const std::string& text() const { return text_; }
+  const ModelSource& source() const { return source_; }
   const Tape& tape() const { return equation_tape_; }
 
  private:
   template <class T>
   void EvaluateGeneric(const T* x, const T* p, const T* u, T* f) const;
 
-  ModelInfo info_;
+  ModelSource source_;
   Tape equation_tape_;
   Tape output_tape_;
-  std::vector<std::string> equations_;
   std::string text_;
 };
 
