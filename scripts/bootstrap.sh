@@ -32,6 +32,20 @@ case "$mode" in
     "$build_dir/bifctl" hopf hp115 --param alpha --from 0.05 --to 0.6
     ;;
   test)
+    # Optional: AUTO-07p (and gfortran, which it compiles models with) for the
+    # cross-check in tests/auto07p_test.cpp, which is skipped without it.
+    aux_missing=()
+    for p in auto-07p gfortran; do
+      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || aux_missing+=("$p")
+    done
+    if [ "${#aux_missing[@]}" -gt 0 ]; then
+      echo "installing (optional): ${aux_missing[*]}"
+      aux_install() {
+        sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${aux_missing[@]}" >/dev/null
+      }
+      aux_install || { sudo_if_needed apt-get update -qq && aux_install; } ||
+        echo "auto-07p unavailable: the AUTO cross-check will be skipped"
+    fi
     cd "$build_dir"
     ctest --output-on-failure -j"$(nproc)"
     ;;
