@@ -17,6 +17,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Boost 1.81 REQUIRED)
 
 # The built-in models' model files, compiled in: closed-loop models derived
 # from a built-in model are written from this text.
@@ -35,12 +36,17 @@ configure_file(${BIFCTL_GENERATED}/builtin_model_text.inc.tmp
 
 file(GLOB_RECURSE BIFCTL_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+# Developers may leave out modules under construction, e.g. -DBIFCTL_SKIP_MODULES=cycles.
+set(BIFCTL_SKIP_MODULES "" CACHE STRING "src/ subfolders to leave out of the build")
+foreach(module ${BIFCTL_SKIP_MODULES})
+  list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/${module}/.*")
+endforeach()
 add_library(bifctl_lib ${BIFCTL_SOURCES})
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
 target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt
                       nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11)
+                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 Boost::headers)
 target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(bifctl_lib PUBLIC
   BIFCTL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

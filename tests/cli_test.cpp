@@ -156,13 +156,73 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"continue hp115 --param alpha --to 0.5 --ds 1", 2, "initial step"},
         BadInput{"continue hp115 --param alpha", 2, "--to is required"},
         BadInput{"hopf hp115 --param alpha", 2, "needs --to"},
-        BadInput{"frobnicate hp115", 2, "error"}),
+        BadInput{"frobnicate hp115", 2, "error"},
+        BadInput{"design hp115 --param alpha --input dCn --target-beta2 -5 --washout -1", 2,
+                 "washout filter constant d = -1 is not admissible"},
+        BadInput{"design hp115 --param alpha --input dCx --target-beta2 -5", 2,
+                 "unknown input 'dCx'"},
+        BadInput{"design hp115 --param alpha --input dCn", 2, "give the goal"},
+        BadInput{"design hp115 --param alpha --input dCn --target-amplitude 0.05", 2,
+                 "needs --at"},
+        BadInput{"design hp115 --param alpha --input dCn --terms cubic,quartic "
+                 "--target-beta2 -5", 2, "'quartic' is not one of"}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       std::string name;
       for (char c : std::string(info.param.message_part))
         name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
       return name + "_" + std::to_string(info.index);
     });
+
+TEST_F(CliTest, DesignWritesAVerifiedClosedLoopThatOtherCommandsAnalyse) {
+  const std::string out = Path("design");
+  Result r = RunBifctl("design hp115 --param alpha --input dCn --measure beta --terms cubic "
+                       "--target-beta2 -10.22 --near 0.275 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("dCn = 11.99"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(unchanged)"), std::string::npos);
+  EXPECT_NE(r.output.find("(on target)"), std::string::npos);
+  for (const char* f : {"closed_loop.toml", "law.txt", "law.tex", "law.c", "law.json", "design.json"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const auto law = nlohmann::json::parse(Read(out + "/law.json"));
+  EXPECT_NEAR(law["monomials"][0]["gain"].get<double>(), (-10.22 + 2.554827383) / -0.638938, 1e-4);
+  EXPECT_EQ(law["monomials"][0]["unit"], "1/(rad*rad*rad)");
+  // The closed loop is a model file like any other.
+  r = RunBifctl("hopf " + out + "/closed_loop.toml --param alpha --at 0.275 --no-sensitivity "
+                "--json " + Path("cl.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(Read(Path("cl.json")));
+  EXPECT_NEAR(j["hopf_points"][0]["beta2"].get<double>(), -10.22, 1e-9);
+  EXPECT_NEAR(j["hopf_points"][0]["mu_c"].get<double>(), 0.2753014971813611, 1e-12);
+}
+
+TEST_F(CliTest, DesignMakesTheSubcriticalCaseSupercritical) {
+  const Result r = RunBifctl("design hp115 --set n3=-10 --param alpha --input dCn --input dCl "
+                             "--target-beta2 -2 --from 0.05 --to 0.6");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("subcritical      supercritical"), std::string::npos) << r.output;
+}
+
+TEST_F(CliTest, DesignThatCannotReachItsGoalSaysWhy) {
+  const std::string model = Write("uncontrollable.toml", R"toml(
+[states]
+x = 0.0
+y = 0.0
+w = 0.0
+[parameters]
+mu = 0.0
+[inputs]
+u = 0
+[equations]
+x = "mu*x - y - x*(x^2 + y^2) + x*w"
+y = "x + mu*y - y*(x^2 + y^2)"
+w = "-w + u"
+)toml");
+  const Result r = RunBifctl("design " + model + " --param mu --input u --terms cubic "
+                             "--target-beta2 -3 --out " + Path("never"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("critical mode uncontrollable"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(Path("never")));
+}
 
 TEST_F(CliTest, MalformedModelFileNamesLineAndColumn) {
   const std::string model = Write("bad.toml",

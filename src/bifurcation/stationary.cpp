@@ -54,6 +54,32 @@ FoldNormalForm ComputeFoldNormalForm(const Model& model,
   return f;
 }
 
+StationaryCoefficients ComputeStationaryCoefficients(const Model& model,
+                                                     const OperatingPoint& at,
+                                                     int normalise_component) {
+  StationaryCoefficients c;
+  const Eigen::MatrixXd J = StateJacobian(model, at);
+  c.vectors = ComputeZeroEigenvectors(J, normalise_component);
+  const Eigen::VectorXd& r = c.vectors.r;
+  const Eigen::VectorXd& l = c.vectors.l;
+  const int n = static_cast<int>(r.size());
+  const Eigen::VectorXcd rc = r.cast<Complex>();
+  const Eigen::VectorXd q_rr = Q0(model, at, rc, rc).real();
+  c.beta1 = l.dot(q_rr);
+  // L0 a0 = -Q0(r, r) in the complement of r (l a0 = 0): the bordered
+  // system [L0 r; l 0]. At a pitchfork l Q0(r, r) = 0 and this is exact.
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  M.topLeftCorner(n, n) = J;
+  M.topRightCorner(n, 1) = r;
+  M.bottomLeftCorner(1, n) = l.transpose();
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
+  rhs.head(n) = -q_rr;
+  const Eigen::VectorXd a0 = M.partialPivLu().solve(rhs).head(n);
+  c.beta2 = 2.0 * (2.0 * l.dot(Q0(model, at, rc, a0.cast<Complex>()).real()) +
+                   l.dot(C0(model, at, rc, rc, rc).real()));
+  return c;
+}
+
 BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
                                                    const Branch& branch,
                                                    int index,
@@ -63,8 +89,9 @@ BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
   const OperatingPoint& at = b.point;
   b.parameter_name = branch.parameter_name;
   b.mu_c = at.p[branch.parameter];
-  const Eigen::MatrixXd J = StateJacobian(model, at);
-  b.vectors = ComputeZeroEigenvectors(J, normalise_component);
+  const StationaryCoefficients c =
+      ComputeStationaryCoefficients(model, at, normalise_component);
+  b.vectors = c.vectors;
   const Eigen::VectorXd& r = b.vectors.r;
   const Eigen::VectorXd& l = b.vectors.l;
   const int n = static_cast<int>(r.size());
@@ -77,27 +104,16 @@ BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
   tp[branch.parameter] = t[n];
   const Eigen::MatrixXd dJ = JacobianDerivative(model, at, t.head(n), tp);
   b.transversality = l.dot(dJ * r) / t[n];
-  const Eigen::VectorXcd rc = r.cast<Complex>();
-  const Eigen::VectorXd q_rr = Q0(model, at, rc, rc).real();
-  b.beta1 = l.dot(q_rr);
+  b.beta1 = c.beta1;
   b.mu1 = -b.beta1 / b.transversality;
-  const double scale = std::max(1.0, q_rr.norm());
+  const double scale =
+      std::max(1.0, Q0(model, at, r.cast<Complex>(), r.cast<Complex>()).norm());
   if (std::abs(b.beta1) > 1e-8 * scale) {
     b.kind = BranchPointKind::kTranscritical;
     return b;
   }
   b.kind = BranchPointKind::kPitchfork;
-  // L0 a0 = -Q0(r, r) with l a0 = 0: the bordered system [L0 r; l 0].
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  M.topLeftCorner(n, n) = J;
-  M.topRightCorner(n, 1) = r;
-  M.bottomLeftCorner(1, n) = l.transpose();
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + 1);
-  rhs.head(n) = -q_rr;
-  const Eigen::VectorXd a0 = M.partialPivLu().solve(rhs).head(n);
-  const Eigen::VectorXcd a0c = a0.cast<Complex>();
-  b.beta2 = 2.0 * (2.0 * l.dot(Q0(model, at, rc, a0c).real()) +
-                   l.dot(C0(model, at, rc, rc, rc).real()));
+  b.beta2 = c.beta2;
   b.mu2 = -b.beta2 / (2.0 * b.transversality);
   return b;
 }

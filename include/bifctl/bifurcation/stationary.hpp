@@ -52,6 +52,17 @@ struct BranchPointNormalForm {
   double mu2 = 0.0;    // -beta2 / (2 alpha')
 };
 
+// beta1 = l Q0(r, r) and beta2 = 2 [2 l Q0(r, a0) + l C0(r, r, r)] at a
+// simple zero eigenvalue (no branch needed).
+struct StationaryCoefficients {
+  ZeroEigenvectors vectors;
+  double beta1 = 0.0;
+  double beta2 = 0.0;
+};
+StationaryCoefficients ComputeStationaryCoefficients(const Model& model,
+                                                     const OperatingPoint& at,
+                                                     int normalise_component = 0);
+
 FoldNormalForm ComputeFoldNormalForm(const Model& model,
                                      const OperatingPoint& at, int parameter,
                                      int normalise_component = 0);

@@ -1,0 +1,393 @@
+// bifctl design MODEL --param NAME --input NAME ...: purely nonlinear
+// feedback that makes a Hopf (or stationary) bifurcation safe, verified on
+// the closed loop from scratch, exported as model file, formulas, C and JSON.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <ostream>
+#include <sstream>
+
+#include "bifctl/cli/command.hpp"
+#include "bifctl/cli/common.hpp"
+#include "bifctl/control/closed_loop.hpp"
+#include "bifctl/control/design.hpp"
+#include "bifctl/control/export.hpp"
+#include "bifctl/control/verify.hpp"
+#include "bifctl/io/atomic_file.hpp"
+#include "bifctl/io/json.hpp"
+#include "bifctl/io/text.hpp"
+#include "bifctl/model/builtin.hpp"
+#include "bifctl/model/errors.hpp"
+#include "bifctl/model/text_model.hpp"
+#include "bifctl/model/values.hpp"
+
+namespace bifctl {
+namespace {
+
+using nlohmann::json;
+
+std::vector<std::string> SplitList(const std::vector<std::string>& items) {
+  std::vector<std::string> out;
+  for (const auto& item : items) {
+    std::stringstream s(item);
+    for (std::string part; std::getline(s, part, ',');)
+      if (!part.empty()) out.push_back(part);
+  }
+  return out;
+}
+
+// The model file a closed loop is derived from.
+std::shared_ptr<const TextModel> SourceOf(const ModelPtr& model) {
+  if (auto text = std::dynamic_pointer_cast<const TextModel>(model)) return text;
+  if (auto builtin = BuiltinModelText(model->info().name))
+    return TextModel::LoadString(*builtin, model->info().name + ".toml");
+  throw InputError("this model has no model file to derive the closed loop from");
+}
+
+std::string SideBySide(const HopfDesign& d, const DesignVerification& v) {
+  const HopfNormalForm& o = d.open_loop;
+  const HopfNormalForm& c = v.closed_loop;
+  std::string out = fmt::format("\n{:<34} {:>18} {:>18}\n", "", "open loop",
+                                "closed loop");
+  auto row = [&](const std::string& name, double a, double b) {
+    auto cell = [](double v) {
+      return std::isnan(v) ? std::string("none") : fmt::format("{:.10g}", v);
+    };
+    out += fmt::format("  {:<32} {:>18} {:>18}\n", name, cell(a), cell(b));
+  };
+  row(o.parameter_name + "_c", o.mu_c, c.mu_c);
+  row("omega", o.omega, c.omega);
+  row("d Re(lambda)/d " + o.parameter_name, o.transversality, c.transversality);
+  row("beta2", o.beta2, c.beta2);
+  row("l1 (Kuznetsov)", o.l1, c.l1);
+  row("mu2", o.mu2, c.mu2);
+  const double dmu = -0.1 * std::max(0.1, std::abs(o.mu_c)) *
+                     (o.transversality > 0 ? -1 : 1);  // the stable-orbit side
+  const double mu = o.mu_c + dmu;
+  const std::string state = d.design_model->info().states[o.normalise_component].name;
+  row(fmt::format("amplitude of {} at {} = {:.6g}", state, o.parameter_name, mu),
+      o.PredictedAmplitude(mu, o.normalise_component),
+      c.PredictedAmplitude(mu, c.normalise_component));
+  out += fmt::format("  {:<32} {:>18} {:>18}\n", "verdict",
+                     o.supercritical() ? "supercritical" : "subcritical",
+                     c.supercritical() ? "supercritical" : "subcritical");
+  return out;
+}
+
+class DesignCommand : public Command {
+ public:
+  CLI::App* Add(CLI::App& app) override {
+    auto* cmd = app.add_subcommand(
+        "design",
+        "design purely nonlinear feedback that reaches a stability coefficient, "
+        "verify it on the closed loop, export it");
+    cmd->add_option("MODEL", args_.model, "model file or built-in name")->required();
+    cmd->add_option("--set", args_.sets, "override a parameter, name=value");
+    cmd->add_option("--x0", args_.x0, "initial guess of a state, name=value");
+    cmd->add_option("--param", parameter_, "bifurcation parameter")->required();
+    cmd->add_option("--input", inputs_, "control input the law may drive (repeat)")
+        ->required();
+    cmd->add_option("--measure", measured_,
+                    "states the law may use, comma-separated (default: all)");
+    cmd->add_option("--terms", terms_, "quadratic,cubic (default both)");
+    auto* beta2 = cmd->add_option("--target-beta2", target_beta2_,
+                                  "closed-loop beta2 to reach (pitchfork: beta2, "
+                                  "transcritical: beta1)");
+    auto* amplitude = cmd->add_option(
+        "--target-amplitude", target_amplitude_,
+        "orbit amplitude of the normalising state to reach at --at");
+    cmd->add_option("--at", at_, "mu - mu_c of the target amplitude (e.g. -0.025)");
+    beta2->excludes(amplitude);
+    cmd->add_option("--weight", weights_,
+                    "weight of a gain in the norm, NAME=w (K_dCn_beta3=2 or dCn:beta^3=2)");
+    cmd->add_option("--washout", washout_, "washout filter constant d > 0");
+    cmd->add_option("--near", near_, "refine the Hopf point near this parameter value");
+    cmd->add_option("--from", from_, "find the bifurcation by continuation from here ...");
+    cmd->add_option("--to", to_, "... to here");
+    cmd->add_option("--point", point_, "which special point: HB1 (default), HB2, BP1, ...");
+    cmd->add_option("--schedule", schedule_,
+                    "gains as functions of a second parameter, NAME=A:B:N");
+    cmd->add_option("--normalise", normalise_, "state with r_k = 1 (default: first)");
+    cmd->add_option("--out", out_dir_,
+                    "write closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json");
+    cmd->add_option("--json", args_.json_path, "write the design report as JSON");
+    return cmd;
+  }
+
+  int Run(std::ostream& out, std::ostream& err) override {
+    const Setup s = PrepareModel(args_);
+    const ModelInfo& info = s.model->info();
+    const int parameter = info.ParameterIndex(parameter_);
+    DesignOptions options = MakeOptions(info);
+    OperatingPoint guess = s.at;
+    const std::string point = point_.empty() ? "HB1" : point_;
+    if (!from_.empty() || !to_.empty()) {
+      guess = FindPoint(s, parameter, point);
+    } else if (!near_.empty()) {
+      guess.p[parameter] = ParseOptionValue(near_, "--near");
+    }
+    if (point.rfind("BP", 0) == 0) return RunStationary(s, guess, options, out);
+    if (!schedule_.empty()) return RunSchedule(s, guess, parameter, options, out);
+
+    const HopfDesign d = DesignHopfControl(s.model, guess, parameter, options);
+    out << fmt::format("Hopf point of {} at {} = {:.12g} (omega = {:.8g}, beta2 = {:.8g}, {})\n",
+                       info.name, d.open_loop.parameter_name, d.open_loop.mu_c,
+                       d.open_loop.omega, d.open_loop.beta2,
+                       d.open_loop.supercritical() ? "supercritical" : "subcritical");
+    out << FormatSeries(d);
+    out << FormatPolynomial(d);
+    out << fmt::format("\nTarget beta2 = {:.10g}\n", d.target_beta2);
+    if (d.status == DesignStatus::kUnreachable) {
+      err << "error: " << d.message << "\n";
+      return 1;
+    }
+    out << "\nLaw (smallest gains, weighted 2-norm " << fmt::format("{:.6g}", d.law.gains.norm())
+        << "):\n" << Indent(LawText(d));
+
+    // The closed loop as a model file, analysed from scratch.
+    // The open-loop file with the parameter values of this run, and the
+    // design equilibrium as initial state.
+    ModelSource source = SourceOf(s.model)->source();
+    for (int i = 0; i < info.parameter_count(); ++i)
+      source.info.parameters[i].value = d.open_loop.point.p[i];
+    for (int i = 0; i < info.state_count(); ++i)
+      source.info.states[i].value = d.open_loop.point.x[i];
+    ClosedLoopFile file;
+    file.open_loop = &source;
+    file.law = &d.law;
+    file.washout_states = d.washout_states;
+    file.washout_d = d.washout_d;
+    file.comment = fmt::format(
+        "Closed loop written by `bifctl design`: {} with purely nonlinear feedback\n"
+        "designed at {} = {:.12g} for beta2 = {:.10g} (open loop {:.10g}).\n{}",
+        info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.target_beta2,
+        d.open_loop.beta2, LawText(d));
+    const std::string closed_loop = WriteClosedLoopToml(file);
+    const double span = 0.1 * std::max(0.1, std::abs(d.open_loop.mu_c));
+    const DesignVerification v =
+        VerifyDesign(d, closed_loop, d.open_loop.mu_c - span, d.open_loop.mu_c + span);
+    out << "\nVerification on the closed-loop model file (continued and analysed from scratch):";
+    out << SideBySide(d, v);
+    out << fmt::format("  mu_c shift {:.3e} ({}), beta2 - target {:.3e} ({})\n", v.mu_c_shift,
+                       v.mu_c_unchanged ? "unchanged" : "MOVED", v.beta2_error,
+                       v.beta2_on_target ? "on target" : "OFF TARGET");
+
+    json report = {{"model", ToJson(info)},
+                   {"open_loop", ToJson(d.design_model->info(), d.open_loop)},
+                   {"closed_loop", ToJson(d.design_model->info(), v.closed_loop)},
+                   {"law", LawJson(d)},
+                   {"series", SeriesJson(d)},
+                   {"beta2_polynomial", PolynomialJson(d)},
+                   {"verification",
+                    {{"mu_c_shift", v.mu_c_shift},
+                     {"beta2_error", v.beta2_error},
+                     {"passed", v.passed()}}}};
+    if (!out_dir_.empty()) {
+      std::filesystem::create_directories(out_dir_);
+      const std::string base = out_dir_ + "/";
+      WriteFileAtomically(base + "closed_loop.toml", closed_loop);
+      WriteFileAtomically(base + "law.txt", LawText(d));
+      WriteFileAtomically(base + "law.tex", LawLatex(d));
+      WriteFileAtomically(base + "law.c", LawCFunction(d, info.name));
+      WriteFileAtomically(base + "law.json", LawJson(d).dump(2) + "\n");
+      WriteFileAtomically(base + "design.json", report.dump(2) + "\n");
+      out << "\nWrote " << base
+          << "{closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json}\n";
+      out << "Analyse the closed loop like any model, e.g.\n  bifctl hopf " << base
+          << "closed_loop.toml --param " << d.open_loop.parameter_name << " --at "
+          << fmt::format("{:.6g}", d.open_loop.mu_c) << "\n";
+    }
+    WriteOutputs(args_, report, "");
+    if (!v.passed()) {
+      err << "error: verification failed: the closed loop does not have the designed "
+             "coefficients\n";
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  DesignOptions MakeOptions(const ModelInfo& info) const {
+    DesignOptions o;
+    o.inputs = SplitList(inputs_);
+    o.measured = SplitList(measured_);
+    if (!terms_.empty()) {
+      o.terms.clear();
+      for (const auto& t : SplitList(terms_)) {
+        const auto kind = TermKindFromString(t);
+        if (!kind)
+          throw InputError(fmt::format("--terms: '{}' is not one of linear, quadratic, cubic", t));
+        o.terms.push_back(*kind);
+      }
+    }
+    if (!target_beta2_.empty()) {
+      o.goal.kind = DesignGoalKind::kBeta2;
+      o.goal.beta2 = ParseOptionValue(target_beta2_, "--target-beta2");
+    } else if (!target_amplitude_.empty()) {
+      o.goal.kind = DesignGoalKind::kAmplitude;
+      o.goal.amplitude = ParseOptionValue(target_amplitude_, "--target-amplitude");
+      if (at_.empty()) throw InputError("--target-amplitude needs --at (mu - mu_c)");
+      o.goal.distance = ParseOptionValue(at_, "--at");
+    } else {
+      throw InputError("give the goal: --target-beta2 X, or --target-amplitude A --at DMU");
+    }
+    for (const auto& text : weights_) {
+      const size_t eq = text.rfind('=');
+      if (eq == std::string::npos) throw InputError("--weight expects NAME=w, got '" + text + "'");
+      o.weights.emplace_back(text.substr(0, eq),
+                             ParseOptionValue(text.substr(eq + 1), "--weight"));
+    }
+    if (!washout_.empty()) o.washout = ParseOptionValue(washout_, "--washout");
+    o.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
+    std::string why;
+    if (!o.IsValid(&why)) throw InputError("design: " + why);
+    return o;
+  }
+
+  // The labelled special point of a continuation from --from to --to.
+  OperatingPoint FindPoint(const Setup& s, int parameter, const std::string& label) const {
+    if (from_.empty() || to_.empty()) throw InputError("--from and --to go together");
+    const double from = ParseOptionValue(from_, "--from"), to = ParseOptionValue(to_, "--to");
+    BranchArgs b;
+    OperatingPoint start = s.at;
+    start.p[parameter] = from;
+    const Branch branch = Continue(s.model, start, parameter, MakeContinuationOptions(b, from, to));
+    const std::string type = label.substr(0, 2);
+    const int wanted = std::atoi(label.c_str() + 2);
+    int count = 0;
+    for (int i : branch.special) {
+      if (ToString(branch.points[i].type) == type && ++count == wanted) return branch.At(i);
+    }
+    throw InputError(fmt::format("--point {}: the branch from {} to {} has {} {} point{}", label,
+                                 from, to, count, type, count == 1 ? "" : "s"));
+  }
+
+  int RunStationary(const Setup& s, const OperatingPoint& at, const DesignOptions& o,
+                    std::ostream& out) const {
+    const StationaryDesign d = DesignStationaryControl(s.model, at, o);
+    const char* name = d.kind == BranchPointKind::kPitchfork ? "beta2" : "beta1";
+    out << fmt::format("{} point: {} = {:.10g} open loop, target {:.10g}\n",
+                       ToString(d.kind), name, d.open_loop_coefficient, d.target);
+    if (d.status == DesignStatus::kUnreachable) throw NumericalError(d.message);
+    for (size_t j = 0; j < d.law.inputs.size(); ++j)
+      out << "  " << d.law.input_names[j] << " = " << d.law.Formula(static_cast<int>(j)) << "\n";
+    out << fmt::format("closed loop {} = {:.10g}\n", name, d.closed_loop_coefficient);
+    return 0;
+  }
+
+  int RunSchedule(const Setup& s, const OperatingPoint& guess, int parameter,
+                  const DesignOptions& o, std::ostream& out) const {
+    const size_t eq = schedule_.find('=');
+    if (eq == std::string::npos) throw InputError("--schedule expects NAME=A:B:N");
+    const int scheduled = s.model->info().ParameterIndex(schedule_.substr(0, eq));
+    std::stringstream range(schedule_.substr(eq + 1));
+    std::string a, b, count;
+    std::getline(range, a, ':');
+    std::getline(range, b, ':');
+    std::getline(range, count, ':');
+    const int n = std::atoi(count.c_str());
+    if (n < 1) throw InputError("--schedule: the number of values must be at least 1");
+    const double lo = ParseOptionValue(a, "--schedule"), hi = ParseOptionValue(b, "--schedule");
+    std::vector<double> values;
+    for (int i = 0; i < n; ++i) values.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
+    const ScheduledDesign sd = DesignHopfSchedule(s.model, guess, parameter, scheduled, values, o);
+    const FeedbackLaw& law0 = sd.designs.front().law;
+    out << fmt::format("{:>12} {:>14} {:>12}", sd.scheduled_parameter, parameter_ + "_c", "beta2");
+    for (size_t k = 0; k < law0.monomials.size(); ++k)
+      out << fmt::format(" {:>16}", law0.GainName(static_cast<int>(k)));
+    out << "\n";
+    json rows = json::array();
+    for (size_t i = 0; i < values.size(); ++i) {
+      const HopfDesign& d = sd.designs[i];
+      out << fmt::format("{:>12.6g} {:>14.10g} {:>12.6g}", values[i], d.open_loop.mu_c,
+                         d.closed_loop_beta2);
+      for (int k = 0; k < d.law.gains.size(); ++k) out << fmt::format(" {:>16.8g}", d.law.gains[k]);
+      out << "\n";
+      rows.push_back({{"value", values[i]}, {"mu_c", d.open_loop.mu_c},
+                      {"law", LawJson(d)}});
+    }
+    WriteOutputs(args_, {{"schedule", sd.scheduled_parameter}, {"designs", rows}}, "");
+    return 0;
+  }
+
+  static std::string Indent(const std::string& text) {
+    std::string out;
+    std::stringstream s(text);
+    for (std::string line; std::getline(s, line);) out += "  " + line + "\n";
+    return out;
+  }
+
+  static std::string FormatSeries(const HopfDesign& d) {
+    std::string out = "\nSeries terms at the critical point, per input:\n";
+    for (const auto& in : d.series.inputs) {
+      out += fmt::format("  {}: gamma = [", in.name);
+      for (int i = 0; i < in.gamma.size(); ++i)
+        out += fmt::format("{}{:.6g}", i ? ", " : "", in.gamma[i]);
+      out += fmt::format("], l gamma = {} ({}), condition (3.7) = {:.6g}\n",
+                         FormatComplex(in.l_gamma),
+                         std::abs(in.l_gamma) > 1e-12 ? "critical mode controllable"
+                                                       : "uncontrollable",
+                         in.condition_3_7);
+    }
+    return out;
+  }
+
+  static std::string FormatPolynomial(const HopfDesign& d) {
+    const QuadraticPolynomial& q = d.beta2_of_gains;
+    std::string out = fmt::format("\nClosed-loop beta2 as a polynomial in the gains:\n  beta2 = {:.10g}",
+                                  q.constant);
+    const double scale = std::max(1.0, std::abs(q.constant));
+    for (int k = 0; k < q.linear.size(); ++k)
+      if (std::abs(q.linear[k]) > 1e-12 * scale)
+        out += fmt::format(" {} {:.6g} {}", q.linear[k] < 0 ? "-" : "+", std::abs(q.linear[k]),
+                           d.law.GainName(k));
+    for (int i = 0; i < q.linear.size(); ++i)
+      for (int j = i; j < q.linear.size(); ++j) {
+        const double h = (i == j ? 1.0 : 2.0) * q.quadratic(i, j);
+        if (std::abs(h) > 1e-12 * scale)
+          out += fmt::format(" {} {:.6g} {}*{}", h < 0 ? "-" : "+", std::abs(h),
+                             d.law.GainName(i), d.law.GainName(j));
+      }
+    return out + "\n";
+  }
+
+  static json SeriesJson(const HopfDesign& d) {
+    json a = json::array();
+    for (const auto& in : d.series.inputs) {
+      a.push_back({{"input", in.name},
+                   {"gamma", std::vector<double>(in.gamma.data(), in.gamma.data() + in.gamma.size())},
+                   {"l_gamma", {{"re", in.l_gamma.real()}, {"im", in.l_gamma.imag()}}},
+                   {"condition_3_7", in.condition_3_7}});
+    }
+    return a;
+  }
+
+  static json PolynomialJson(const HopfDesign& d) {
+    const QuadraticPolynomial& q = d.beta2_of_gains;
+    json names = json::array();
+    for (size_t k = 0; k < d.law.monomials.size(); ++k) names.push_back(d.law.GainName(static_cast<int>(k)));
+    json quadratic = json::array();
+    for (int i = 0; i < q.quadratic.rows(); ++i)
+      quadratic.push_back(std::vector<double>(q.quadratic.row(i).data(),
+                                              q.quadratic.row(i).data() + q.quadratic.cols()));
+    Eigen::VectorXd linear = q.linear;
+    return {{"gains", names},
+            {"constant", q.constant},
+            {"linear", std::vector<double>(linear.data(), linear.data() + linear.size())},
+            {"quadratic", quadratic},
+            {"form", "beta2 = constant + linear.K + K^T quadratic K"}};
+  }
+
+  CommonArgs args_;
+  std::string parameter_;
+  std::vector<std::string> inputs_, measured_, terms_, weights_;
+  std::string target_beta2_, target_amplitude_, at_, washout_, near_, from_, to_, point_,
+      schedule_, normalise_, out_dir_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeDesignCommand() { return std::make_unique<DesignCommand>(); }
+
+}  // namespace bifctl
