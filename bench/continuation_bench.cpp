@@ -27,8 +27,8 @@ enum class Kind { kCpp, kText };
 // Loaded once: loading is not what is measured.
 ModelPtr GetModel(Kind kind) {
   static const ModelPtr cpp = bifctl::LoadModel("hp115");
-  static const ModelPtr text = bifctl::TextModel::LoadFile(
-      std::string(BIFCTL_SOURCE_DIR) + "/models/hp115.toml");
+  static const ModelPtr text =
+      bifctl::TextModel::LoadFile(std::string(BIFCTL_SOURCE_DIR) + "/models/hp115.toml");
   return kind == Kind::kCpp ? cpp : text;
 }
 
@@ -64,8 +64,7 @@ void BM_ContinueAlpha(benchmark::State& state, Kind kind, double max_step) {
   state.counters["points"] = static_cast<double>(last.points.size());
   state.counters["hopf"] = last.CountOf(bifctl::PointType::kHopf);
 }
-BENCHMARK_CAPTURE(BM_ContinueAlpha, cpp_step_0_05, Kind::kCpp, 0.05)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ContinueAlpha, cpp_step_0_05, Kind::kCpp, 0.05)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_ContinueAlpha, cpp_step_0_002, Kind::kCpp, 0.002)
     ->Unit(benchmark::kMicrosecond);
 // The text model on the same branch: the end-to-end cost of its evaluation.
@@ -87,10 +86,8 @@ void BM_HopfNormalForm(benchmark::State& state, Kind kind) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_CAPTURE(BM_HopfNormalForm, cpp, Kind::kCpp)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_HopfNormalForm, text, Kind::kText)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HopfNormalForm, cpp, Kind::kCpp)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HopfNormalForm, text, Kind::kText)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -27,8 +27,8 @@ enum class Kind { kCpp, kText };
 // every call goes through the virtual Model interface, as in the library.
 const Model& GetModel(Kind kind) {
   static const ModelPtr cpp = bifctl::LoadModel("hp115");
-  static const ModelPtr text = bifctl::TextModel::LoadFile(
-      std::string(BIFCTL_SOURCE_DIR) + "/models/hp115.toml");
+  static const ModelPtr text =
+      bifctl::TextModel::LoadFile(std::string(BIFCTL_SOURCE_DIR) + "/models/hp115.toml");
   return kind == Kind::kCpp ? *cpp : *text;
 }
 

@@ -85,13 +85,10 @@ std::string Python() {
 }
 
 std::string Driver() {
-  return Python() + " " +
-         Quote(testing::SourcePath("tests/auto07p/run_auto.py"));
+  return Python() + " " + Quote(testing::SourcePath("tests/auto07p/run_auto.py"));
 }
 
-double RelDiff(double a, double b) {
-  return std::abs(a - b) / std::max(std::abs(b), 1e-300);
-}
+double RelDiff(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 // ---------------------------------------------------------------- AUTO side
 
@@ -114,8 +111,7 @@ struct AutoRun {
 // The reason AUTO-07p cannot be used here, or nullopt if it can. A broken
 // driver is a failure, not a reason to skip.
 std::optional<std::string> AutoUnavailable() {
-  static const std::optional<std::string> reason =
-      []() -> std::optional<std::string> {
+  static const std::optional<std::string> reason = []() -> std::optional<std::string> {
     if (Run("command -v " + Python() + " >/dev/null").exit_code != 0) {
       return "python3 is not installed (the AUTO-07p driver needs it)";
     }
@@ -124,8 +120,7 @@ std::optional<std::string> AutoUnavailable() {
     if (r.exit_code == kAutoUnavailable) {
       return r.output.substr(0, r.output.find_last_not_of(" \n") + 1);
     }
-    ADD_FAILURE() << "run_auto.py --check failed (" << r.exit_code
-                  << "): " << r.output;
+    ADD_FAILURE() << "run_auto.py --check failed (" << r.exit_code << "): " << r.output;
     return "run_auto.py --check failed";
   }();
   return reason;
@@ -184,13 +179,11 @@ AutoRun RunAuto(const std::string& model, const std::vector<double>& uzr,
 
 // Runs `bifctl ARGS --json FILE` and returns the first branch.
 json RunBifctl(const std::string& arguments) {
-  const fs::path file =
-      fs::temp_directory_path() /
-      ("bifctl_auto07p_" + std::to_string(::getpid()) + "_" +
-       ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-       ".json");
-  const std::string command = std::string(BIFCTL_BINARY) + " " + arguments +
-                              " --json " + Quote(file.string());
+  const fs::path file = fs::temp_directory_path() /
+                        ("bifctl_auto07p_" + std::to_string(::getpid()) + "_" +
+                         ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json");
+  const std::string command =
+      std::string(BIFCTL_BINARY) + " " + arguments + " --json " + Quote(file.string());
   const CommandResult r = Run(command + " >/dev/null");
   EXPECT_EQ(r.exit_code, 0) << command << "\n" << r.output;
   std::ifstream in(file);
@@ -203,19 +196,15 @@ json RunBifctl(const std::string& arguments) {
   return j["branches"][0];
 }
 
-double StateDistance(const std::map<std::string, double>& a,
-                     const json& b_state) {
+double StateDistance(const std::map<std::string, double>& a, const json& b_state) {
   double d = 0;
   for (const auto& [name, value] : a) {
-    d = std::max(d, std::abs(value - b_state.at(name).get<double>()) /
-                        (1 + std::abs(value)));
+    d = std::max(d, std::abs(value - b_state.at(name).get<double>()) / (1 + std::abs(value)));
   }
   return d;
 }
 
-bool IsBifurcation(const std::string& type) {
-  return type == "LP" || type == "BP" || type == "HB";
-}
+bool IsBifurcation(const std::string& type) { return type == "LP" || type == "BP" || type == "HB"; }
 
 // ---------------------------------------------------------- the comparisons
 
@@ -241,24 +230,20 @@ void ExpectSameSpecialPoints(const AutoRun& run, const json& branch) {
   for (const json& sp : from_bifctl) {
     bifctl_types += sp["type"].get<std::string>() + " ";
   }
-  ASSERT_EQ(auto_types, bifctl_types)
-      << "AUTO-07p and bifctl find different special points\n"
-      << run.output;
+  ASSERT_EQ(auto_types, bifctl_types) << "AUTO-07p and bifctl find different special points\n"
+                                      << run.output;
 
-  std::printf("  %-3s %-20s %-20s %-9s %s\n", "", "AUTO-07p", "bifctl",
-              "rel diff", "state diff");
+  std::printf("  %-3s %-20s %-20s %-9s %s\n", "", "AUTO-07p", "bifctl", "rel diff", "state diff");
   for (size_t i = 0; i < from_auto.size(); ++i) {
     const AutoPoint& a = from_auto[i];
     const json& b = points[from_bifctl[i]["index"].get<int>()];
     const double mu = from_bifctl[i]["parameter"].get<double>();
     const double rel = RelDiff(a.parameter, mu);
     const double dx = StateDistance(a.state, b["state"]);
-    std::printf("  %-3s %-20.12g %-20.15g %-9.2g %.2g\n", a.type.c_str(),
-                a.parameter, mu, rel, dx);
+    std::printf("  %-3s %-20.12g %-20.15g %-9.2g %.2g\n", a.type.c_str(), a.parameter, mu, rel, dx);
     EXPECT_LE(rel, kParameterRelTol)
         << a.type << " " << i << ": AUTO " << a.parameter << ", bifctl " << mu;
-    EXPECT_LE(dx, kStateTol) << a.type << " " << i << " at " << mu << "\n"
-                             << b["state"].dump();
+    EXPECT_LE(dx, kStateTol) << a.type << " " << i << " at " << mu << "\n" << b["state"].dump();
     if (a.type == "HB") {
       ASSERT_TRUE(a.period.has_value());
       const int index = from_bifctl[i]["index"].get<int>();
@@ -276,14 +261,12 @@ void ExpectSameSpecialPoints(const AutoRun& run, const json& branch) {
 void ExpectSameEnd(const AutoRun& run, const json& branch, double end) {
   ASSERT_FALSE(run.points.empty());
   const AutoPoint& last = run.points.back();
-  EXPECT_EQ(last.type, "UZ") << "AUTO-07p did not reach the end\n"
-                             << run.output;
+  EXPECT_EQ(last.type, "UZ") << "AUTO-07p did not reach the end\n" << run.output;
   EXPECT_LE(RelDiff(last.parameter, end), kParameterRelTol);
   EXPECT_EQ(branch["termination"], "parameter_bound") << branch["message"];
   const json& b = branch["points"].back();
   EXPECT_LE(RelDiff(b["parameter"].get<double>(), end), kParameterRelTol);
-  EXPECT_LE(StateDistance(last.state, b["state"]), kStateTol)
-      << b["state"].dump();
+  EXPECT_LE(StateDistance(last.state, b["state"]), kStateTol) << b["state"].dump();
 }
 
 // Up to `count` regular points of bifctl's branch, spread along it and at
@@ -324,11 +307,11 @@ int Crossings(const json& points, double v) {
 // AUTO's UZ points at the parameter values of the picked bifctl points: the
 // same number of them (the branch passes a value as often in both), and for
 // each picked point one of them with the same state and stability.
-void ExpectSameRegularPoints(const AutoRun& run, const json& branch,
-                             const std::vector<int>& picked, double end) {
+void ExpectSameRegularPoints(const AutoRun& run, const json& branch, const std::vector<int>& picked,
+                             double end) {
   const json& points = branch["points"];
-  std::printf("  %-6s %-20s %-9s %-9s %s\n", "index", "parameter", "UZ found",
-              "state diff", "stable");
+  std::printf("  %-6s %-20s %-9s %-9s %s\n", "index", "parameter", "UZ found", "state diff",
+              "stable");
   for (int index : picked) {
     const json& b = points[index];
     const double v = b["parameter"].get<double>();
@@ -342,23 +325,18 @@ void ExpectSameRegularPoints(const AutoRun& run, const json& branch,
     EXPECT_EQ(static_cast<int>(at_v.size()), Crossings(points, v))
         << "AUTO-07p and bifctl pass " << run.parameter << " = " << v
         << " a different number of times";
-    ASSERT_FALSE(at_v.empty()) << "no AUTO UZ point at " << v << "\n"
-                               << run.output;
-    const AutoPoint* nearest = *std::min_element(
-        at_v.begin(), at_v.end(), [&](const AutoPoint* x, const AutoPoint* y) {
-          return StateDistance(x->state, b["state"]) <
-                 StateDistance(y->state, b["state"]);
+    ASSERT_FALSE(at_v.empty()) << "no AUTO UZ point at " << v << "\n" << run.output;
+    const AutoPoint* nearest =
+        *std::min_element(at_v.begin(), at_v.end(), [&](const AutoPoint* x, const AutoPoint* y) {
+          return StateDistance(x->state, b["state"]) < StateDistance(y->state, b["state"]);
         });
     const double dx = StateDistance(nearest->state, b["state"]);
     const bool bifctl_stable = b["stability"] == "stable";
-    std::printf("  %-6d %-20.15g %-9zu %-9.2g %s/%s\n", index, v, at_v.size(),
-                dx, nearest->stable ? "yes" : "no",
-                bifctl_stable ? "yes" : "no");
-    EXPECT_LE(dx, kStateTol)
-        << "point " << index << " at " << v << ": " << b["state"].dump();
+    std::printf("  %-6d %-20.15g %-9zu %-9.2g %s/%s\n", index, v, at_v.size(), dx,
+                nearest->stable ? "yes" : "no", bifctl_stable ? "yes" : "no");
+    EXPECT_LE(dx, kStateTol) << "point " << index << " at " << v << ": " << b["state"].dump();
     EXPECT_EQ(nearest->stable, bifctl_stable)
-        << "stability differs at point " << index << ", " << run.parameter
-        << " = " << v;
+        << "stability differs at point " << index << ", " << run.parameter << " = " << v;
   }
 }
 
@@ -371,9 +349,8 @@ class Auto07pTest : public ::testing::Test {
   }
 
   // The whole comparison for one continuation.
-  static void CrossCheck(const std::string& auto_model,
-                         const std::string& bifctl_arguments, double end,
-                         std::optional<double> stop = std::nullopt) {
+  static void CrossCheck(const std::string& auto_model, const std::string& bifctl_arguments,
+                         double end, std::optional<double> stop = std::nullopt) {
     const json branch = RunBifctl(bifctl_arguments);
     ASSERT_TRUE(branch.contains("points")) << bifctl_arguments;
     const std::vector<int> picked = PickRegularPoints(branch, 6);
@@ -384,8 +361,7 @@ class Auto07pTest : public ::testing::Test {
     }
     const AutoRun run = RunAuto(auto_model, uzr, stop);
     ASSERT_EQ(run.parameter, branch["parameter"].get<std::string>());
-    std::printf("bifctl %s vs AUTO-07p %s\n", bifctl_arguments.c_str(),
-                auto_model.c_str());
+    std::printf("bifctl %s vs AUTO-07p %s\n", bifctl_arguments.c_str(), auto_model.c_str());
     ExpectSameSpecialPoints(run, branch);
     ExpectSameEnd(run, branch, end);
     ExpectSameRegularPoints(run, branch, picked, end);
@@ -413,10 +389,10 @@ TEST_F(Auto07pTest, Hp115PitchforkBeyondTheMainRange) {
 }
 
 TEST_F(Auto07pTest, AbDemoFoldsAndHopf) {
-  CrossCheck("ab",
-             "continue " + Quote(testing::SourcePath("models/ab.toml")) +
-                 " --param p1 --from 0 --to 0.2",
-             0.2);
+  CrossCheck(
+      "ab",
+      "continue " + Quote(testing::SourcePath("models/ab.toml")) + " --param p1 --from 0 --to 0.2",
+      0.2);
 }
 
 // The ab branch in closed form: u1 = (3/14) u2 on the branch (p2 = 14,
@@ -430,10 +406,9 @@ TEST_F(Auto07pTest, AbDemoAutoAgreesWithClosedForm) {
     const double u2 = 14 * u1 / 3;
     return u1 * std::exp(-u2) / (1 - u1);
   };
-  const std::vector<std::pair<std::string, double>> exact = {
-      {"LP", (1 - 1 / std::sqrt(7.0)) / 2},
-      {"LP", (1 + 1 / std::sqrt(7.0)) / 2},
-      {"HB", (17 + std::sqrt(65.0)) / 28}};
+  const std::vector<std::pair<std::string, double>> exact = {{"LP", (1 - 1 / std::sqrt(7.0)) / 2},
+                                                             {"LP", (1 + 1 / std::sqrt(7.0)) / 2},
+                                                             {"HB", (17 + std::sqrt(65.0)) / 28}};
   std::vector<AutoPoint> found;
   for (const AutoPoint& p : run.points) {
     if (IsBifurcation(p.type)) found.push_back(p);

@@ -55,7 +55,7 @@ class CliTest : public ::testing::Test {
 
 TEST_F(CliTest, HopfMainJobOnHp115WritesJsonAndCsv) {
   const Result r = RunBifctl("hopf hp115 --param alpha --from 0.05 --to 0.6 --json " +
-                       Path("out.json") + " --csv " + Path("out.csv"));
+                             Path("out.json") + " --csv " + Path("out.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("Hopf point HB1: alpha = 0.2753014971"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("supercritical"), std::string::npos);
@@ -100,9 +100,10 @@ TEST_F(CliTest, InfoAndEquilibrium) {
 }
 
 TEST_F(CliTest, ContinueWithBranchSwitchingOnLorenz) {
-  const Result r = RunBifctl("continue lorenz --param rho --from 0.5 --to 30 --x0 x=0 "
-                       "--x0 y=0 --x0 z=0 --ds-max 0.5 --switch --json " +
-                       Path("l.json"));
+  const Result r = RunBifctl(
+      "continue lorenz --param rho --from 0.5 --to 30 --x0 x=0 "
+      "--x0 y=0 --x0 z=0 --ds-max 0.5 --switch --json " +
+      Path("l.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("BP1"), std::string::npos);
   EXPECT_NE(r.output.find("pitchfork"), std::string::npos);
@@ -162,10 +163,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"design hp115 --param alpha --input dCx --target-beta2 -5", 2,
                  "unknown input 'dCx'"},
         BadInput{"design hp115 --param alpha --input dCn", 2, "give the goal"},
-        BadInput{"design hp115 --param alpha --input dCn --target-amplitude 0.05", 2,
-                 "needs --at"},
+        BadInput{"design hp115 --param alpha --input dCn --target-amplitude 0.05", 2, "needs --at"},
         BadInput{"design hp115 --param alpha --input dCn --terms cubic,quartic "
-                 "--target-beta2 -5", 2, "'quartic' is not one of"}),
+                 "--target-beta2 -5",
+                 2, "'quartic' is not one of"}),
     [](const ::testing::TestParamInfo<BadInput>& info) {
       std::string name;
       for (char c : std::string(info.param.message_part))
@@ -175,20 +176,25 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST_F(CliTest, DesignWritesAVerifiedClosedLoopThatOtherCommandsAnalyse) {
   const std::string out = Path("design");
-  Result r = RunBifctl("design hp115 --param alpha --input dCn --measure beta --terms cubic "
-                       "--target-beta2 -10.22 --near 0.275 --out " + out);
+  Result r = RunBifctl(
+      "design hp115 --param alpha --input dCn --measure beta --terms cubic "
+      "--target-beta2 -10.22 --near 0.275 --out " +
+      out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("dCn = 11.99"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(unchanged)"), std::string::npos);
   EXPECT_NE(r.output.find("(on target)"), std::string::npos);
-  for (const char* f : {"closed_loop.toml", "law.txt", "law.tex", "law.c", "law.json", "design.json"})
+  for (const char* f :
+       {"closed_loop.toml", "law.txt", "law.tex", "law.c", "law.json", "design.json"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
   const auto law = nlohmann::json::parse(Read(out + "/law.json"));
   EXPECT_NEAR(law["monomials"][0]["gain"].get<double>(), (-10.22 + 2.554827383) / -0.638938, 1e-4);
   EXPECT_EQ(law["monomials"][0]["unit"], "1/(rad*rad*rad)");
   // The closed loop is a model file like any other.
-  r = RunBifctl("hopf " + out + "/closed_loop.toml --param alpha --at 0.275 --no-sensitivity "
-                "--json " + Path("cl.json"));
+  r = RunBifctl("hopf " + out +
+                "/closed_loop.toml --param alpha --at 0.275 --no-sensitivity "
+                "--json " +
+                Path("cl.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(Read(Path("cl.json")));
   EXPECT_NEAR(j["hopf_points"][0]["beta2"].get<double>(), -10.22, 1e-9);
@@ -196,8 +202,9 @@ TEST_F(CliTest, DesignWritesAVerifiedClosedLoopThatOtherCommandsAnalyse) {
 }
 
 TEST_F(CliTest, DesignMakesTheSubcriticalCaseSupercritical) {
-  const Result r = RunBifctl("design hp115 --set n3=-10 --param alpha --input dCn --input dCl "
-                             "--target-beta2 -2 --from 0.05 --to 0.6");
+  const Result r = RunBifctl(
+      "design hp115 --set n3=-10 --param alpha --input dCn --input dCl "
+      "--target-beta2 -2 --from 0.05 --to 0.6");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("subcritical      supercritical"), std::string::npos) << r.output;
 }
@@ -217,16 +224,17 @@ x = "mu*x - y - x*(x^2 + y^2) + x*w"
 y = "x + mu*y - y*(x^2 + y^2)"
 w = "-w + u"
 )toml");
-  const Result r = RunBifctl("design " + model + " --param mu --input u --terms cubic "
-                             "--target-beta2 -3 --out " + Path("never"));
+  const Result r = RunBifctl("design " + model +
+                             " --param mu --input u --terms cubic "
+                             "--target-beta2 -3 --out " +
+                             Path("never"));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("critical mode uncontrollable"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(Path("never")));
 }
 
 TEST_F(CliTest, MalformedModelFileNamesLineAndColumn) {
-  const std::string model = Write("bad.toml",
-                                  "[states]\nx = 0\n[equations]\nx = \"2*y\"\n");
+  const std::string model = Write("bad.toml", "[states]\nx = 0\n[equations]\nx = \"2*y\"\n");
   const Result r = RunBifctl("equilibrium " + model);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("bad.toml:4:8: error: unknown symbol 'y'"), std::string::npos)
@@ -235,16 +243,15 @@ TEST_F(CliTest, MalformedModelFileNamesLineAndColumn) {
 }
 
 TEST_F(CliTest, NumericalFailureExitsWithOneAndReason) {
-  const std::string model = Write("noroot.toml",
-                                  "[states]\nx = 0.5\n[equations]\nx = \"x^2 + 1\"\n");
+  const std::string model =
+      Write("noroot.toml", "[states]\nx = 0.5\n[equations]\nx = \"x^2 + 1\"\n");
   const Result r = RunBifctl("equilibrium " + model);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("NOT converged"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, NonFiniteStartIsBadInput) {
-  const std::string model = Write("nan.toml",
-                                  "[states]\nx = -1\n[equations]\nx = \"log(x)\"\n");
+  const std::string model = Write("nan.toml", "[states]\nx = -1\n[equations]\nx = \"log(x)\"\n");
   const Result r = RunBifctl("equilibrium " + model);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("the equation for 'x' evaluates to NaN at the starting point"),

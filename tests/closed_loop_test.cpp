@@ -64,7 +64,8 @@ TEST(ClosedLoop, WashoutModelFileMatchesAugmentedClosedLoop) {
   DesignOptions o = CubicAndQuadratic(-8.0);
   o.measured = {"beta", "p"};
   o.washout = 0.7;
-  ExpectFileMatchesModel(DesignHopfControl(model, testing::DefaultsWith(*model, "alpha", 0.275), 0, o));
+  ExpectFileMatchesModel(
+      DesignHopfControl(model, testing::DefaultsWith(*model, "alpha", 0.275), 0, o));
 }
 
 // The math notes' washout check: HP115 with a constant rolling-moment offset

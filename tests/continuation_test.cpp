@@ -48,8 +48,7 @@ y = "-y + x*y"
   // The branch turns back: after the fold x < 0 and the points are unstable.
   EXPECT_LT(b.points.back().x[0], 0.0);
   EXPECT_EQ(b.points.back().stability, Stability::kUnstable);
-  const FoldNormalForm f = ComputeFoldNormalForm(
-      *model, b.At(b.special[0]), 0);
+  const FoldNormalForm f = ComputeFoldNormalForm(*model, b.At(b.special[0]), 0);
   EXPECT_NEAR(f.l_q0_rr, -1.0, 1e-8);
   EXPECT_NEAR(f.l_f_mu, 1.0, 1e-12);
   EXPECT_EQ(b.termination, ContinuationTermination::kParameterBound);
@@ -161,8 +160,7 @@ y2 = "3*x2 + (1.001 - mu)*y2 - y2^3"
   ASSERT_EQ(hopf.size(), 2u);
   EXPECT_NEAR(hopf[0]->parameter, 1.0, 1e-10);
   EXPECT_NEAR(hopf[1]->parameter, 1.001, 1e-10);
-  EXPECT_NEAR(std::abs(hopf[0]->eigenvalues[0].imag()) +
-                  std::abs(hopf[1]->eigenvalues[0].imag()),
+  EXPECT_NEAR(std::abs(hopf[0]->eigenvalues[0].imag()) + std::abs(hopf[1]->eigenvalues[0].imag()),
               4.0, 0.1);  // frequencies 1 and 3 (each at its own point)
 }
 
@@ -228,7 +226,8 @@ TEST(Continuation, LorenzPitchforkThenHopfOnTheSwitchedBranch) {
 }
 
 TEST(Continuation, Hp115HopfPoint) {
-  for (const std::string& source : {std::string("hp115"), testing::SourcePath("models/hp115.toml")}) {
+  for (const std::string& source :
+       {std::string("hp115"), testing::SourcePath("models/hp115.toml")}) {
     auto model = LoadModel(source);
     const Branch b = Continue(model, DefaultsWith(*model, "alpha", 0.05), 0, Range(0.05, 0.6));
     const auto hopf = Special(b, PointType::kHopf);

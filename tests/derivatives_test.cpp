@@ -46,8 +46,7 @@ class DerivativesTest : public ::testing::TestWithParam<std::string> {
     return at;
   }
   // Central difference of the exact Jacobian along v, applied to w: D2f[w, v].
-  Eigen::VectorXd SecondByDifferences(const OperatingPoint& at,
-                                      const Eigen::VectorXd& w,
+  Eigen::VectorXd SecondByDifferences(const OperatingPoint& at, const Eigen::VectorXd& w,
                                       const Eigen::VectorXd& v) const {
     const double h = 1e-5;
     OperatingPoint plus = at, minus = at;
@@ -110,10 +109,9 @@ TEST_P(DerivativesTest, ComplexQ0AndC0MatchFiniteDifferences) {
     // Complex bilinear: split into real parts.
     const Eigen::VectorXd ar = a.real(), ai = a.imag(), br = b.real(), bi = b.imag();
     const Eigen::VectorXcd expected_q =
-        0.5 * (SecondByDifferences(at, ar, br) - SecondByDifferences(at, ai, bi))
-                  .cast<Complex>() +
-        Complex(0, 0.5) * (SecondByDifferences(at, ar, bi) + SecondByDifferences(at, ai, br))
-                              .cast<Complex>();
+        0.5 * (SecondByDifferences(at, ar, br) - SecondByDifferences(at, ai, bi)).cast<Complex>() +
+        Complex(0, 0.5) *
+            (SecondByDifferences(at, ar, bi) + SecondByDifferences(at, ai, br)).cast<Complex>();
     const Eigen::VectorXcd q = Q0(*model_, at, a, b);
     EXPECT_LT((q - expected_q).norm(), 1e-6 * (1 + q.norm()));
     // C0(a,b,c) = (1/6) d/dh D2f(x + h c)[a,b]: central difference of the
@@ -154,8 +152,7 @@ TEST_P(DerivativesTest, JacobianDerivativeAlongBranchDirection) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, DerivativesTest,
-                         ::testing::Values("every_function", "hp115", "lorenz",
-                                           "brusselator"));
+                         ::testing::Values("every_function", "hp115", "lorenz", "brusselator"));
 
 TEST(Derivatives, NonFiniteModelIsNamed) {
   auto model = testing::ModelFromText(R"toml(
@@ -170,8 +167,7 @@ y = "log(x)"
     RequireFinite(*model, OperatingPoint::Defaults(*model), "at the starting point");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("equation for 'y' evaluates to -Inf"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("equation for 'y' evaluates to -Inf"), std::string::npos)
         << e.what();
   }
 }

@@ -79,7 +79,7 @@ TEST(Design, UncontrollableCaseQuadraticGainThroughCondition37) {
   EXPECT_NEAR(d.series.inputs[0].condition_3_7, 11.0 / 40.0, 1e-12);
   EXPECT_NEAR(d.beta2_of_gains.linear[0], 11.0 / 20.0, 1e-12);
   EXPECT_NEAR(d.beta2_of_gains.quadratic(0, 0), 0.0, 1e-12);  // linear when l gamma = 0
-  EXPECT_NEAR(d.law.gains[0], -2.0, 1e-12);  // -2 + 0.55 K = -3.1
+  EXPECT_NEAR(d.law.gains[0], -2.0, 1e-12);                   // -2 + 0.55 K = -3.1
   EXPECT_NEAR(d.closed_loop_beta2, -3.1, 1e-12);
 }
 
@@ -89,8 +89,7 @@ TEST(Design, UncontrollableCaseWithCubicTermsOnlyIsUnreachable) {
                                          Options({"u"}, {}, {TermKind::kCubic}, -3.0));
   EXPECT_EQ(d.status, DesignStatus::kUnreachable);
   EXPECT_NE(d.message.find("critical mode uncontrollable"), std::string::npos) << d.message;
-  EXPECT_NE(d.message.find("every one of its polynomial coefficients is zero"),
-            std::string::npos)
+  EXPECT_NE(d.message.find("every one of its polynomial coefficients is zero"), std::string::npos)
       << d.message;
 }
 
@@ -98,13 +97,13 @@ TEST(Design, UncontrollableCaseWithCubicTermsOnlyIsUnreachable) {
 TEST(Design, Hp115CubicAndQuadraticYawLawsMatchTheMathNotes) {
   auto model = LoadModel("hp115");
   const OperatingPoint guess = DefaultsWith(*model, "alpha", 0.275);
-  HopfDesign cubic = DesignHopfControl(model, guess, 0,
-                                       Options({"dCn"}, {"beta"}, {TermKind::kCubic}, -10.0));
+  HopfDesign cubic =
+      DesignHopfControl(model, guess, 0, Options({"dCn"}, {"beta"}, {TermKind::kCubic}, -10.0));
   EXPECT_NEAR(cubic.open_loop.beta2, -2.5548, 1e-4);
   EXPECT_NEAR(cubic.beta2_of_gains.linear[0], -0.6389, 1e-4);
   EXPECT_NEAR(cubic.closed_loop_beta2, -10.0, 1e-10);
-  HopfDesign quadratic = DesignHopfControl(
-      model, guess, 0, Options({"dCn"}, {"beta"}, {TermKind::kQuadratic}, -10.0));
+  HopfDesign quadratic =
+      DesignHopfControl(model, guess, 0, Options({"dCn"}, {"beta"}, {TermKind::kQuadratic}, -10.0));
   EXPECT_NEAR(quadratic.beta2_of_gains.linear[0], 0.0, 1e-10);  // Q0 = 0 here
   EXPECT_NEAR(quadratic.beta2_of_gains.quadratic(0, 0), -3.314, 1e-3);
   EXPECT_NEAR(quadratic.closed_loop_beta2, -10.0, 1e-9);
@@ -124,9 +123,9 @@ TEST(Design, Hp115BothInputsAllMonomialsReachFourTimesBeta2) {
   EXPECT_NEAR(d.predicted_beta2, d.closed_loop_beta2, 1e-9);
   // Minimum norm: any other solution on the target is no smaller; compare
   // with the cubic-beta-only solution on dCn.
-  const HopfDesign single = DesignHopfControl(
-      model, DefaultsWith(*model, "alpha", 0.275), 0,
-      Options({"dCn"}, {"beta"}, {TermKind::kCubic}, o.goal.beta2));
+  const HopfDesign single =
+      DesignHopfControl(model, DefaultsWith(*model, "alpha", 0.275), 0,
+                        Options({"dCn"}, {"beta"}, {TermKind::kCubic}, o.goal.beta2));
   EXPECT_LT(d.law.gains.norm(), std::abs(single.law.gains[0]));
 }
 
@@ -142,8 +141,7 @@ TEST(Design, AmplitudeGoalGivesTheBeta2OfTheNormalForm) {
   const double mu2 = -d.closed_loop_beta2 / (2 * d.open_loop.transversality);
   EXPECT_NEAR(std::sqrt(-0.025 / mu2), 0.02, 1e-10);
   o.goal.distance = +0.025;  // the side without stable orbits
-  EXPECT_THROW(DesignHopfControl(model, DefaultsWith(*model, "alpha", 0.275), 0, o),
-               InputError);
+  EXPECT_THROW(DesignHopfControl(model, DefaultsWith(*model, "alpha", 0.275), 0, o), InputError);
 }
 
 TEST(Design, SubcriticalHp115MadeSupercritical) {
@@ -167,8 +165,7 @@ TEST(Design, WashoutKeepsTheHopfPointAndReachesTheTarget) {
   EXPECT_EQ(d.design_model->info().state_count(), 5);
   EXPECT_NEAR(d.closed_loop_beta2, -6.0, 1e-10);
   o.washout = -1.0;
-  EXPECT_THROW(DesignHopfControl(model, DefaultsWith(*model, "alpha", 0.275), 0, o),
-               InputError);
+  EXPECT_THROW(DesignHopfControl(model, DefaultsWith(*model, "alpha", 0.275), 0, o), InputError);
 }
 
 TEST(Design, ScheduleFollowsTheHopfPointInASecondParameter) {
@@ -195,8 +192,8 @@ u = 0
 [equations]
 x = "mu*x - x^3 + u"
 )toml");
-  const StationaryDesign d = DesignStationaryControl(
-      model, DefaultsWith(*model, "mu", 0.0), Options({"u"}, {}, {TermKind::kCubic}, -5.0));
+  const StationaryDesign d = DesignStationaryControl(model, DefaultsWith(*model, "mu", 0.0),
+                                                     Options({"u"}, {}, {TermKind::kCubic}, -5.0));
   EXPECT_EQ(d.kind, BranchPointKind::kPitchfork);
   EXPECT_NEAR(d.open_loop_coefficient, -2.0, 1e-12);
   EXPECT_NEAR(d.coefficient_of_gains.linear[0], 2.0, 1e-12);
@@ -211,8 +208,9 @@ TEST(Design, InvalidOptions) {
                InputError);
   EXPECT_THROW(DesignHopfControl(model, guess, 0, Options({"dCx"}, {}, {TermKind::kCubic}, -5)),
                InputError);
-  EXPECT_THROW(DesignHopfControl(model, guess, 0, Options({"dCn"}, {"bta"}, {TermKind::kCubic}, -5)),
-               InputError);
+  EXPECT_THROW(
+      DesignHopfControl(model, guess, 0, Options({"dCn"}, {"bta"}, {TermKind::kCubic}, -5)),
+      InputError);
   EXPECT_THROW(DesignHopfControl(model, guess, 0, Options({"dCn"}, {}, {TermKind::kLinear}, -5)),
                InputError);
 }

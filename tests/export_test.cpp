@@ -45,7 +45,8 @@ TEST(Export, CFunctionCompilesAndMatchesTheLaw) {
   if (std::system("cc --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "no C compiler (cc)";
   for (bool washout : {false, true}) {
     const HopfDesign d = Hp115Design(washout);
-    const fs::path dir = fs::temp_directory_path() / ("bifctl_export_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("bifctl_export_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     std::ofstream(dir / "law.c") << LawCFunction(d, "hp115");
     const double x[4] = {0.05, -0.2, 0.03, 0.1}, z[4] = {0.02, 0.1, -0.04, 0.3};
@@ -53,12 +54,13 @@ TEST(Export, CFunctionCompilesAndMatchesTheLaw) {
         << "#include <stdio.h>\n"
         << (washout ? "void hp115_feedback(const double*, const double*, double*);\n"
                     : "void hp115_feedback(const double*, double*);\n")
-        << "int main(void) { double x[4] = {0.05, -0.2, 0.03, 0.1}, z[4] = {0.02, 0.1, -0.04, 0.3}, u[2];\n"
+        << "int main(void) { double x[4] = {0.05, -0.2, 0.03, 0.1}, z[4] = {0.02, 0.1, -0.04, "
+           "0.3}, u[2];\n"
         << (washout ? "hp115_feedback(x, z, u);\n" : "hp115_feedback(x, u); (void)z;\n")
         << "printf(\"%.17g %.17g\\n\", u[0], u[1]); return 0; }\n";
     const std::string exe = (dir / "law").string();
-    const std::string build = "cc -std=c99 -Wall -Werror -o " + exe + " " + (dir / "law.c").string() +
-                              " " + (dir / "main.c").string();
+    const std::string build = "cc -std=c99 -Wall -Werror -o " + exe + " " +
+                              (dir / "law.c").string() + " " + (dir / "main.c").string();
     ASSERT_EQ(std::system(build.c_str()), 0) << LawCFunction(d, "hp115");
     FILE* pipe = popen(exe.c_str(), "r");
     double u_c[2] = {0, 0};

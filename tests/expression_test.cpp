@@ -26,10 +26,10 @@ double Eval(const std::string& text, double x = 0.5, double y = -1.25) {
 
 TEST(Expression, PrecedenceAndAssociativity) {
   EXPECT_DOUBLE_EQ(Eval("1 + 2*3"), 7.0);
-  EXPECT_DOUBLE_EQ(Eval("-2^2"), -4.0);  // ^ binds tighter than unary minus
+  EXPECT_DOUBLE_EQ(Eval("-2^2"), -4.0);    // ^ binds tighter than unary minus
   EXPECT_DOUBLE_EQ(Eval("2^3^2"), 512.0);  // right-associative
   EXPECT_DOUBLE_EQ(Eval("2**3"), 8.0);
-  EXPECT_DOUBLE_EQ(Eval("8/4/2"), 1.0);    // left-associative
+  EXPECT_DOUBLE_EQ(Eval("8/4/2"), 1.0);  // left-associative
   EXPECT_DOUBLE_EQ(Eval("10 - 4 - 3"), 3.0);
   EXPECT_DOUBLE_EQ(Eval("2^-1"), 0.5);
   EXPECT_DOUBLE_EQ(Eval("-(x + 1)*2"), -3.0);
@@ -50,15 +50,11 @@ TEST(Expression, NumbersInCNotation) {
 
 TEST(Expression, Functions) {
   const double x = 0.5, y = -1.25;
-  EXPECT_DOUBLE_EQ(Eval("sin(x) + cos(x) + tan(x)"),
-                   std::sin(x) + std::cos(x) + std::tan(x));
-  EXPECT_DOUBLE_EQ(Eval("asin(x) + acos(x) + atan(y)"),
-                   std::asin(x) + std::acos(x) + std::atan(y));
+  EXPECT_DOUBLE_EQ(Eval("sin(x) + cos(x) + tan(x)"), std::sin(x) + std::cos(x) + std::tan(x));
+  EXPECT_DOUBLE_EQ(Eval("asin(x) + acos(x) + atan(y)"), std::asin(x) + std::acos(x) + std::atan(y));
   EXPECT_DOUBLE_EQ(Eval("atan2(y, x)"), std::atan2(y, x));
-  EXPECT_DOUBLE_EQ(Eval("sinh(x) * cosh(y) - tanh(x)"),
-                   std::sinh(x) * std::cosh(y) - std::tanh(x));
-  EXPECT_DOUBLE_EQ(Eval("exp(y) + log(x) + sqrt(x)"),
-                   std::exp(y) + std::log(x) + std::sqrt(x));
+  EXPECT_DOUBLE_EQ(Eval("sinh(x) * cosh(y) - tanh(x)"), std::sinh(x) * std::cosh(y) - std::tanh(x));
+  EXPECT_DOUBLE_EQ(Eval("exp(y) + log(x) + sqrt(x)"), std::exp(y) + std::log(x) + std::sqrt(x));
   EXPECT_DOUBLE_EQ(Eval("abs(y) + min(x, y) + max(x, y)"), 1.25 + y + x);
   EXPECT_DOUBLE_EQ(Eval("x^0.5"), std::sqrt(x));
   EXPECT_DOUBLE_EQ(Eval("x^y"), std::pow(x, y));
@@ -101,30 +97,28 @@ TEST_P(ExpressionErrors, PointAtTheOffendingText) {
     FAIL() << "no error for " << bad.text;
   } catch (const ExpressionError& e) {
     EXPECT_EQ(e.offset, bad.offset) << bad.text;
-    EXPECT_NE(std::string(e.what()).find(bad.message_part), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find(bad.message_part), std::string::npos) << e.what();
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Syntax, ExpressionErrors,
-    ::testing::Values(BadExpression{"", 0, "empty"},
-                      BadExpression{"1 +", 3, "operand"},
-                      BadExpression{"(x + 1", 0, "never closed"},
-                      BadExpression{"x + * 2", 4, "unexpected '*'"},
-                      BadExpression{"sin(x, y)", 0, "takes 1 argument"},
-                      BadExpression{"atan2(x)", 0, "takes 2 arguments"},
-                      BadExpression{"foo(x)", 0, "unknown function 'foo'"},
-                      BadExpression{"x y", 2, "unexpected 'y'"},
-                      BadExpression{"2 + 3abc", 4, "malformed number"},
-                      BadExpression{"x $ 2", 2, "unexpected '$'"}),
-    [](const ::testing::TestParamInfo<BadExpression>& info) {
-      return "case_" + std::to_string(info.index);
-    });
+INSTANTIATE_TEST_SUITE_P(Syntax, ExpressionErrors,
+                         ::testing::Values(BadExpression{"", 0, "empty"},
+                                           BadExpression{"1 +", 3, "operand"},
+                                           BadExpression{"(x + 1", 0, "never closed"},
+                                           BadExpression{"x + * 2", 4, "unexpected '*'"},
+                                           BadExpression{"sin(x, y)", 0, "takes 1 argument"},
+                                           BadExpression{"atan2(x)", 0, "takes 2 arguments"},
+                                           BadExpression{"foo(x)", 0, "unknown function 'foo'"},
+                                           BadExpression{"x y", 2, "unexpected 'y'"},
+                                           BadExpression{"2 + 3abc", 4, "malformed number"},
+                                           BadExpression{"x $ 2", 2, "unexpected '$'"}),
+                         [](const ::testing::TestParamInfo<BadExpression>& info) {
+                           return "case_" + std::to_string(info.index);
+                         });
 
 TEST(Expression, ToStringRoundTrips) {
-  for (const char* text : {"-x^2", "(a - b)*c", "a - (b - c)", "2^3^2",
-                           "(2^3)^2", "sin(x + y)/(1 + x)"}) {
+  for (const char* text :
+       {"-x^2", "(a - b)*c", "a - (b - c)", "2^3^2", "(2^3)^2", "sin(x + y)/(1 + x)"}) {
     auto e = ParseExpression(text);
     auto again = ParseExpression(ToString(*e));
     EXPECT_EQ(ToString(*again), ToString(*e)) << text;

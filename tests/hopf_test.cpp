@@ -24,8 +24,7 @@ mu = 0.0
 x = "mu*x - y - x*(x^2 + y^2)"
 y = "x + mu*y - y*(x^2 + y^2)"
 )toml");
-  const HopfNormalForm h =
-      ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.01), 0);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.01), 0);
   EXPECT_NEAR(h.mu_c, 0.0, 1e-14);
   EXPECT_NEAR(h.omega, 1.0, 1e-14);
   EXPECT_NEAR(h.beta2, -2.0, 1e-12);
@@ -52,8 +51,7 @@ mu = 0.0
 x = "mu*x - 2*y - 0.5*x*(x^2 + y^2)"
 y = "2*x + mu*y - 0.5*y*(x^2 + y^2)"
 )toml");
-  const HopfNormalForm h =
-      ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", -0.02), 0);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", -0.02), 0);
   EXPECT_NEAR(h.omega, 2.0, 1e-13);
   EXPECT_NEAR(h.beta2, -1.0, 1e-12);
   EXPECT_NEAR(h.l1, -0.5, 1e-12);
@@ -74,8 +72,7 @@ b = 0.7
 x = "mu*x - y - x*(x^2 + y^2) - b*y*(x^2 + y^2)"
 y = "x + mu*y - y*(x^2 + y^2) + b*x*(x^2 + y^2)"
 )toml");
-  const HopfNormalForm h =
-      ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.0), 0);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.0), 0);
   EXPECT_NEAR(h.c1.real(), -1.0, 1e-12);
   EXPECT_NEAR(h.c1.imag(), 0.7, 1e-12);
   EXPECT_NEAR(h.tau2, -0.7, 1e-12);
@@ -100,11 +97,9 @@ x = "mu*x - 1.5*y + 0.3*x^2 - 0.8*x*y + 0.2*z^2 - x^3"
 y = "1.5*x + mu*y + 0.5*x*z + 0.4*y^2 - 0.3*y*x^2"
 z = "-0.7*z + 0.6*x*y - 0.2*x^2"
 )toml");
-  const HopfNormalForm h =
-      ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.0), 0);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "mu", 0.0), 0);
   EXPECT_NEAR(h.omega, 1.5, 1e-13);
-  EXPECT_NEAR(h.beta2, 0.5 * h.r.squaredNorm() * h.omega * h.l1,
-              1e-12 * std::abs(h.beta2));
+  EXPECT_NEAR(h.beta2, 0.5 * h.r.squaredNorm() * h.omega * h.l1, 1e-12 * std::abs(h.beta2));
   ASSERT_EQ(h.noncritical_eigenvalues.size(), 1);
   EXPECT_NEAR(h.noncritical_eigenvalues[0].real(), -0.7, 1e-13);
 }

@@ -17,8 +17,7 @@ inline std::string SourcePath(const std::string& relative) {
 }
 
 // An operating point at the model's defaults with one parameter set.
-inline OperatingPoint DefaultsWith(const Model& model, const std::string& name,
-                                   double value) {
+inline OperatingPoint DefaultsWith(const Model& model, const std::string& name, double value) {
   OperatingPoint at = OperatingPoint::Defaults(model);
   at.p[model.info().ParameterIndex(name)] = value;
   return at;

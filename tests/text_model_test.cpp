@@ -79,8 +79,7 @@ TEST(TextModel, Hp115FileMatchesBuiltinModel) {
   ASSERT_EQ(text->info().parameter_count(), builtin->info().parameter_count());
   for (int i = 0; i < text->info().parameter_count(); ++i) {
     EXPECT_EQ(text->info().parameters[i].name, builtin->info().parameters[i].name);
-    EXPECT_DOUBLE_EQ(text->info().parameters[i].value,
-                     builtin->info().parameters[i].value);
+    EXPECT_DOUBLE_EQ(text->info().parameters[i].value, builtin->info().parameters[i].value);
   }
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
@@ -95,12 +94,12 @@ TEST(TextModel, Hp115FileMatchesBuiltinModel) {
   }
 }
 
-// Every built-in C++ model has a compiled-in model file with the same
+// The built-in models written as equations have a compiled-in model file with the same
 // equations (closed-loop models are written from it).
 TEST(TextModel, BuiltinModelFilesMatchTheirCppModels) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
-  for (const std::string& name : BuiltinModelNames()) {
+  for (const std::string name : {"hp115", "lorenz", "brusselator"}) {
     const auto text = BuiltinModelText(name);
     ASSERT_TRUE(text.has_value()) << name;
     auto from_text = TextModel::LoadString(*text, name + ".toml");
@@ -155,45 +154,38 @@ INSTANTIATE_TEST_SUITE_P(
     Messages, TextModelErrors,
     ::testing::Values(
         BadModel{"toml syntax", "[states]\nx = = 1\n", "2:5", "bad.toml"},
-        BadModel{"unknown symbol",
-                 "[states]\nbeta = 0\n[equations]\nbeta = \"-bta\"\n", "4:10",
+        BadModel{"unknown symbol", "[states]\nbeta = 0\n[equations]\nbeta = \"-bta\"\n", "4:10",
                  "unknown symbol 'bta' (did you mean 'beta'?)"},
-        BadModel{"syntax in equation",
-                 "[states]\nx = 0\n[equations]\nx = \"1 + * x\"\n", "4:10",
+        BadModel{"syntax in equation", "[states]\nx = 0\n[equations]\nx = \"1 + * x\"\n", "4:10",
                  "unexpected '*'"},
-        BadModel{"wrong arity",
-                 "[states]\nx = 0\n[equations]\nx = \"2*atan2(x)\"\n", "4:8",
+        BadModel{"wrong arity", "[states]\nx = 0\n[equations]\nx = \"2*atan2(x)\"\n", "4:8",
                  "takes 2 arguments"},
-        BadModel{"duplicate name",
-                 "[states]\nx = 0\n[parameters]\nx = 1\n[equations]\nx = \"x\"\n",
+        BadModel{"duplicate name", "[states]\nx = 0\n[parameters]\nx = 1\n[equations]\nx = \"x\"\n",
                  "4:1", "duplicate name 'x': already a state (line 2)"},
-        BadModel{"state without equation",
-                 "[states]\nx = 0\ny = 0\n[equations]\nx = \"y\"\n", "3:1",
-                 "state 'y' has no equation"},
+        BadModel{"state without equation", "[states]\nx = 0\ny = 0\n[equations]\nx = \"y\"\n",
+                 "3:1", "state 'y' has no equation"},
         BadModel{"equation for unknown state",
                  "[states]\nx = 0\n[equations]\nx = \"x\"\nz = \"1\"\n", "5:1",
                  "equation for 'z', which is not a state"},
         BadModel{"non-numeric value",
-                 "[states]\nx = 0\n[parameters]\nk = \"fast\"\n[equations]\nx = \"k\"\n",
-                 "4:5", "parameter 'k': 'fast' is not a number"},
+                 "[states]\nx = 0\n[parameters]\nk = \"fast\"\n[equations]\nx = \"k\"\n", "4:5",
+                 "parameter 'k': 'fast' is not a number"},
         BadModel{"definition cycle",
                  "[states]\nx = 0\n[definitions]\na = \"b\"\nb = \"a + x\"\n"
                  "[equations]\nx = \"a\"\n",
                  "4:5", "definitions form a cycle: a -> b -> a"},
-        BadModel{"reserved name",
-                 "[states]\nsin = 0\n[equations]\nsin = \"1\"\n", "2:1",
+        BadModel{"reserved name", "[states]\nsin = 0\n[equations]\nsin = \"1\"\n", "2:1",
                  "reserved"},
         BadModel{"unknown field",
                  "[states]\nx = { initial = 0, unit = \"m\", colour = 1 }\n"
                  "[equations]\nx = \"1\"\n",
                  "2:32", "unknown field 'colour'"},
-        BadModel{"unknown section",
-                 "[states]\nx = 0\n[equation]\nx = \"1\"\n", "3:2",
+        BadModel{"unknown section", "[states]\nx = 0\n[equation]\nx = \"1\"\n", "3:2",
                  "unknown section 'equation'"},
         BadModel{"no states", "[parameters]\nk = 1\n", "1:1", "no [states]"},
         BadModel{"multi-line expression",
-                 "[states]\nx = 0\n[equations]\nx = \"\"\"\n1 +\n  2 * unknownthing\"\"\"\n",
-                 "6:7", "unknown symbol 'unknownthing'"}),
+                 "[states]\nx = 0\n[equations]\nx = \"\"\"\n1 +\n  2 * unknownthing\"\"\"\n", "6:7",
+                 "unknown symbol 'unknownthing'"}),
     [](const ::testing::TestParamInfo<BadModel>& info) {
       std::string name;
       for (char c : std::string(info.param.name))

@@ -19,8 +19,7 @@ int CriticalIndex(const Spectrum& s) {
   int best = -1;
   for (int k = 0; k < s.eigenvalues.size(); ++k) {
     if (s.eigenvalues[k].imag() <= 0) continue;
-    if (best < 0 ||
-        std::abs(s.eigenvalues[k].real()) < std::abs(s.eigenvalues[best].real()))
+    if (best < 0 || std::abs(s.eigenvalues[k].real()) < std::abs(s.eigenvalues[best].real()))
       best = k;
   }
   return best;
@@ -28,10 +27,8 @@ int CriticalIndex(const Spectrum& s) {
 
 }  // namespace
 
-std::complex<double> EigenvalueRate(const Model& model,
-                                    const OperatingPoint& at,
-                                    const Eigen::VectorXd& dp,
-                                    const Eigen::VectorXcd& r,
+std::complex<double> EigenvalueRate(const Model& model, const OperatingPoint& at,
+                                    const Eigen::VectorXd& dp, const Eigen::VectorXcd& r,
                                     const Eigen::VectorXcd& l) {
   const Eigen::MatrixXd J = StateJacobian(model, at);
   // f_p dp, then the equilibrium's motion dx = -J^-1 f_p dp.
@@ -40,32 +37,30 @@ std::complex<double> EigenvalueRate(const Model& model,
   const Eigen::VectorXd fp = Derivative(model, at, d).real();
   const Eigen::VectorXd dx = J.partialPivLu().solve(-fp);
   const Eigen::MatrixXd dJ = JacobianDerivative(model, at, dx, dp);
-  return (l.transpose() * dJ.cast<Complex>() * r)(0, 0) /
-         (l.transpose() * r)(0, 0);
+  return (l.transpose() * dJ.cast<Complex>() * r)(0, 0) / (l.transpose() * r)(0, 0);
 }
 
-OperatingPoint RefineHopfPoint(const Model& model, const OperatingPoint& guess,
-                               int parameter, double tolerance) {
+OperatingPoint RefineHopfPoint(const Model& model, const OperatingPoint& guess, int parameter,
+                               double tolerance) {
   OperatingPoint at = guess;
   NewtonOptions newton;
   newton.residual_tolerance = 1e-13;
   for (int it = 0; it < 30; ++it) {
     const EquilibriumResult eq = SolveEquilibrium(model, at, newton);
-    if (!eq.converged())
-      throw NumericalError("Hopf refinement: " + eq.message);
+    if (!eq.converged()) throw NumericalError("Hopf refinement: " + eq.message);
     at = eq.point;
     const int k = CriticalIndex(eq.spectrum);
     if (k < 0)
-      throw NumericalError(fmt::format(
-          "no complex eigenvalue pair at {} = {}: not a Hopf point",
-          model.info().parameters[parameter].name, at.p[parameter]));
+      throw NumericalError(fmt::format("no complex eigenvalue pair at {} = {}: not a Hopf point",
+                                       model.info().parameters[parameter].name, at.p[parameter]));
     Eigen::VectorXd dp = Eigen::VectorXd::Zero(at.p.size());
     dp[parameter] = 1.0;
     const Complex rate = EigenvalueRate(model, at, dp, eq.spectrum.right.col(k),
                                         eq.spectrum.left.row(k).transpose());
     if (rate.real() == 0.0)
-      throw NumericalError("Hopf refinement: the eigenvalues do not cross the "
-                           "imaginary axis transversally");
+      throw NumericalError(
+          "Hopf refinement: the eigenvalues do not cross the "
+          "imaginary axis transversally");
     const double shift = -eq.spectrum.eigenvalues[k].real() / rate.real();
     at.p[parameter] += shift;
     if (std::abs(shift) <= tolerance * std::max(1.0, std::abs(at.p[parameter]))) {
@@ -92,54 +87,48 @@ double HopfNormalForm::PredictedPeriod(double mu) const {
 }
 
 std::string HopfNormalForm::Verdict() const {
-  const std::string kind =
-      supercritical() ? "supercritical (stable orbits, 'safe')"
-                      : "subcritical (unstable orbits, 'dangerous')";
-  return fmt::format("{}; orbits exist for {} {} {}", kind, parameter_name,
-                     side() > 0 ? ">" : "<", mu_c);
+  const std::string kind = supercritical() ? "supercritical (stable orbits, 'safe')"
+                                           : "subcritical (unstable orbits, 'dangerous')";
+  return fmt::format("{}; orbits exist for {} {} {}", kind, parameter_name, side() > 0 ? ">" : "<",
+                     mu_c);
 }
 
-HopfNormalForm ComputeHopfNormalForm(const Model& model,
-                                     const OperatingPoint& guess, int parameter,
+HopfNormalForm ComputeHopfNormalForm(const Model& model, const OperatingPoint& guess, int parameter,
                                      const HopfOptions& options) {
   const int n = static_cast<int>(guess.x.size());
   if (options.normalise_component < 0 || options.normalise_component >= n)
-    throw InputError(fmt::format("normalising component {} out of range",
-                                 options.normalise_component));
+    throw InputError(
+        fmt::format("normalising component {} out of range", options.normalise_component));
   HopfNormalForm h;
   h.parameter = parameter;
   h.parameter_name = model.info().parameters[parameter].name;
-  h.point = options.refine
-                ? RefineHopfPoint(model, guess, parameter, options.refine_tolerance)
-                : guess;
+  h.point =
+      options.refine ? RefineHopfPoint(model, guess, parameter, options.refine_tolerance) : guess;
   h.refined_shift = h.point.p[parameter] - guess.p[parameter];
   h.mu_c = h.point.p[parameter];
   const OperatingPoint& at = h.point;
   const Eigen::MatrixXd J = StateJacobian(model, at);
   const Spectrum s = ComputeSpectrum(J);
   const int k = CriticalIndex(s);
-  if (k < 0)
-    throw NumericalError("no complex eigenvalue pair: not a Hopf point");
+  if (k < 0) throw NumericalError("no complex eigenvalue pair: not a Hopf point");
   h.omega = s.eigenvalues[k].imag();
   // Noncritical: all but the pair +-i omega.
   std::vector<Complex> others;
   for (int j = 0; j < n; ++j) {
     if (j == k) continue;
-    if (std::abs(s.eigenvalues[j] - std::conj(s.eigenvalues[k])) <
-        1e-8 * std::max(1.0, h.omega))
+    if (std::abs(s.eigenvalues[j] - std::conj(s.eigenvalues[k])) < 1e-8 * std::max(1.0, h.omega))
       continue;
     others.push_back(s.eigenvalues[j]);
   }
-  h.noncritical_eigenvalues =
-      Eigen::Map<Eigen::VectorXcd>(others.data(), others.size());
+  h.noncritical_eigenvalues = Eigen::Map<Eigen::VectorXcd>(others.data(), others.size());
 
   h.normalise_component = options.normalise_component;
   const Complex rk = s.right(options.normalise_component, k);
   if (std::abs(rk) < 1e-12 * s.right.col(k).norm()) {
-    throw NumericalError(fmt::format(
-        "the critical eigenvector has no component in '{}': choose another "
-        "normalising state",
-        model.info().states[options.normalise_component].name));
+    throw NumericalError(
+        fmt::format("the critical eigenvector has no component in '{}': choose another "
+                    "normalising state",
+                    model.info().states[options.normalise_component].name));
   }
   h.r = s.right.col(k) / rk;
   h.l = s.left.row(k).transpose() * rk;  // keeps l r = 1

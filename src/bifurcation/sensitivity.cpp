@@ -6,9 +6,9 @@
 
 namespace bifctl {
 
-std::vector<HopfSensitivity> ComputeHopfSensitivities(
-    const Model& model, const HopfNormalForm& hopf,
-    const HopfOptions& options) {
+std::vector<HopfSensitivity> ComputeHopfSensitivities(const Model& model,
+                                                      const HopfNormalForm& hopf,
+                                                      const HopfOptions& options) {
   const ModelInfo& info = model.info();
   std::vector<HopfSensitivity> rows;
   for (int j = 0; j < info.parameter_count(); ++j) {

@@ -13,8 +13,7 @@ std::string ToString(BranchPointKind k) {
   return k == BranchPointKind::kPitchfork ? "pitchfork" : "transcritical";
 }
 
-ZeroEigenvectors ComputeZeroEigenvectors(const Eigen::MatrixXd& J,
-                                         int normalise_component) {
+ZeroEigenvectors ComputeZeroEigenvectors(const Eigen::MatrixXd& J, int normalise_component) {
   const Spectrum s = ComputeSpectrum(J);
   const int n = static_cast<int>(J.rows());
   int k = 0;
@@ -35,13 +34,11 @@ ZeroEigenvectors ComputeZeroEigenvectors(const Eigen::MatrixXd& J,
   std::vector<Complex> others;
   for (int j = 0; j < n; ++j)
     if (j != k) others.push_back(s.eigenvalues[j]);
-  z.noncritical_eigenvalues =
-      Eigen::Map<Eigen::VectorXcd>(others.data(), others.size());
+  z.noncritical_eigenvalues = Eigen::Map<Eigen::VectorXcd>(others.data(), others.size());
   return z;
 }
 
-FoldNormalForm ComputeFoldNormalForm(const Model& model,
-                                     const OperatingPoint& at, int parameter,
+FoldNormalForm ComputeFoldNormalForm(const Model& model, const OperatingPoint& at, int parameter,
                                      int normalise_component) {
   FoldNormalForm f;
   f.point = at;
@@ -54,8 +51,7 @@ FoldNormalForm ComputeFoldNormalForm(const Model& model,
   return f;
 }
 
-StationaryCoefficients ComputeStationaryCoefficients(const Model& model,
-                                                     const OperatingPoint& at,
+StationaryCoefficients ComputeStationaryCoefficients(const Model& model, const OperatingPoint& at,
                                                      int normalise_component) {
   StationaryCoefficients c;
   const Eigen::MatrixXd J = StateJacobian(model, at);
@@ -80,25 +76,23 @@ StationaryCoefficients ComputeStationaryCoefficients(const Model& model,
   return c;
 }
 
-BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
-                                                   const Branch& branch,
-                                                   int index,
-                                                   int normalise_component) {
+BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model, const Branch& branch,
+                                                   int index, int normalise_component) {
   BranchPointNormalForm b;
   b.point = branch.At(index);
   const OperatingPoint& at = b.point;
   b.parameter_name = branch.parameter_name;
   b.mu_c = at.p[branch.parameter];
-  const StationaryCoefficients c =
-      ComputeStationaryCoefficients(model, at, normalise_component);
+  const StationaryCoefficients c = ComputeStationaryCoefficients(model, at, normalise_component);
   b.vectors = c.vectors;
   const Eigen::VectorXd& r = b.vectors.r;
   const Eigen::VectorXd& l = b.vectors.l;
   const int n = static_cast<int>(r.size());
   const Eigen::VectorXd& t = branch.points[index].tangent;
   if (std::abs(t[n]) < 1e-12) {
-    throw NumericalError("the branch is vertical at this branch point; alpha' "
-                         "is not defined along it");
+    throw NumericalError(
+        "the branch is vertical at this branch point; alpha' "
+        "is not defined along it");
   }
   Eigen::VectorXd tp = Eigen::VectorXd::Zero(at.p.size());
   tp[branch.parameter] = t[n];
@@ -106,8 +100,7 @@ BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
   b.transversality = l.dot(dJ * r) / t[n];
   b.beta1 = c.beta1;
   b.mu1 = -b.beta1 / b.transversality;
-  const double scale =
-      std::max(1.0, Q0(model, at, r.cast<Complex>(), r.cast<Complex>()).norm());
+  const double scale = std::max(1.0, Q0(model, at, r.cast<Complex>(), r.cast<Complex>()).norm());
   if (std::abs(b.beta1) > 1e-8 * scale) {
     b.kind = BranchPointKind::kTranscritical;
     return b;

@@ -32,8 +32,7 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
       const auto chosen = app.get_subcommands();
       err << "error: " << e.what() << "\n";
       if (!chosen.empty())
-        err << "run 'bifctl " << chosen.front()->get_name()
-            << " --help' for the options\n";
+        err << "run 'bifctl " << chosen.front()->get_name() << " --help' for the options\n";
       return 2;
     }
     for (size_t i = 0; i < commands.size(); ++i) {

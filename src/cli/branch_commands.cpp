@@ -20,11 +20,10 @@ using nlohmann::json;
 
 // The main branch, and with --switch the two halves of the other branch at
 // each branch point.
-std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b,
-                                    int parameter, double* from_out) {
+std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int parameter,
+                                    double* from_out) {
   OperatingPoint start = s.at;
-  const double from =
-      b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
+  const double from = b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
   const double to = ParseOptionValue(b.to, "--to");
   start.p[parameter] = from;
   *from_out = from;
@@ -44,12 +43,10 @@ std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b,
       const double h = 10 * options.initial_step;
       off.x += sign * h * t.head(n);
       off.p[parameter] += sign * h * t[n];
-      if (off.p[parameter] < options.parameter_min ||
-          off.p[parameter] > options.parameter_max)
+      if (off.p[parameter] < options.parameter_min || off.p[parameter] > options.parameter_max)
         continue;
       try {
-        branches.push_back(
-            Continue(s.model, off, parameter, options, Eigen::VectorXd(sign * t)));
+        branches.push_back(Continue(s.model, off, parameter, options, Eigen::VectorXd(sign * t)));
       } catch (const NumericalError&) {
         // No equilibrium there: that half of the branch is absent.
       }
@@ -65,8 +62,8 @@ struct SpecialAnalysis {
 };
 
 // Normal forms at every special point; `full` prints the complete blocks.
-SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
-                                     int normalise, bool full, int* hopf_count) {
+SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, int normalise,
+                                     bool full, int* hopf_count) {
   SpecialAnalysis a;
   const ModelInfo& info = model.info();
   int folds = 0, branch_points = 0;
@@ -82,10 +79,11 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
             ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
         label = fmt::format("HB{}", ++*hopf_count);
         a.text += full ? "\n" + FormatHopf(info, h, label)
-                       : fmt::format("  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
-                                     "{:.8g}  ({})\n",
-                                     label, h.parameter_name, h.mu_c, h.omega, h.beta2,
-                                     h.supercritical() ? "supercritical" : "subcritical");
+                       : fmt::format(
+                             "  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
+                             "{:.8g}  ({})\n",
+                             label, h.parameter_name, h.mu_c, h.omega, h.beta2,
+                             h.supercritical() ? "supercritical" : "subcritical");
         j = ToJson(info, h);
         a.hopf.push_back(h);
       } else if (p.type == PointType::kFold) {
@@ -93,9 +91,10 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
             ComputeFoldNormalForm(model, branch.At(index), branch.parameter, normalise);
         label = fmt::format("LP{}", ++folds);
         a.text += full ? "\n" + FormatFold(info, f, label)
-                       : fmt::format("  {:<5} {} = {:.12g}  l Q0(r,r) = {:.8g}  l f_mu = "
-                                     "{:.8g}\n",
-                                     label, f.parameter_name, f.mu_c, f.l_q0_rr, f.l_f_mu);
+                       : fmt::format(
+                             "  {:<5} {} = {:.12g}  l Q0(r,r) = {:.8g}  l f_mu = "
+                             "{:.8g}\n",
+                             label, f.parameter_name, f.mu_c, f.l_q0_rr, f.l_f_mu);
         j = ToJson(info, f);
       } else if (p.type == PointType::kBranchPoint) {
         const BranchPointNormalForm b =
@@ -105,9 +104,8 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
         if (b.kind == BranchPointKind::kPitchfork)
           coefficients += fmt::format(", beta2 = {:.8g}", b.beta2);
         a.text += full ? "\n" + FormatBranchPoint(info, b, label)
-                       : fmt::format("  {:<5} {} = {:.12g}  {}  {}\n", label,
-                                     b.parameter_name, b.mu_c, ToString(b.kind),
-                                     coefficients);
+                       : fmt::format("  {:<5} {} = {:.12g}  {}  {}\n", label, b.parameter_name,
+                                     b.mu_c, ToString(b.kind), coefficients);
         j = ToJson(info, b);
       } else {
         continue;
@@ -117,8 +115,7 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch,
       a.normal_forms.push_back(j);
     } catch (const NumericalError& e) {
       a.text += fmt::format("  {} at {} = {:.12g}: normal form not computed: {}\n",
-                            ToString(p.type), branch.parameter_name, p.parameter,
-                            e.what());
+                            ToString(p.type), branch.parameter_name, p.parameter, e.what());
     }
   }
   return a;
@@ -133,8 +130,7 @@ class BranchCommand : public Command {
         hopf_ ? app.add_subcommand("hopf",
                                    "find Hopf points along a branch and compute "
                                    "their normal forms and sensitivities")
-              : app.add_subcommand("continue",
-                                   "continue a branch of equilibria in one parameter");
+              : app.add_subcommand("continue", "continue a branch of equilibria in one parameter");
     AddCommonOptions(cmd, &args_, true);
     AddBranchOptions(cmd, &branch_, !hopf_);
     cmd->add_option("--normalise", normalise_,
@@ -172,8 +168,9 @@ class BranchCommand : public Command {
       return 0;
     }
     if (branch_.to.empty()) {
-      throw InputError("hopf needs --to (continue from --from to --to) or --at "
-                       "(refine near a value)");
+      throw InputError(
+          "hopf needs --to (continue from --from to --to) or --at "
+          "(refine near a value)");
     }
 
     double from = 0.0;
@@ -201,8 +198,8 @@ class BranchCommand : public Command {
     }
     json j = {{"model", ToJson(info)}, {"branches", branch_json}};
     if (hopf_ && hopf_points.empty()) {
-      out << fmt::format("\nNo Hopf point between {} = {} and {}.\n", branch_.parameter,
-                         from, branch_.to);
+      out << fmt::format("\nNo Hopf point between {} = {} and {}.\n", branch_.parameter, from,
+                         branch_.to);
     } else if (hopf_ && !no_sensitivity_) {
       json sensitivity = json::array();
       for (const auto& h : hopf_points) {
@@ -233,9 +230,7 @@ class BranchCommand : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeContinueCommand() {
-  return std::make_unique<BranchCommand>(false);
-}
+std::unique_ptr<Command> MakeContinueCommand() { return std::make_unique<BranchCommand>(false); }
 std::unique_ptr<Command> MakeHopfCommand() { return std::make_unique<BranchCommand>(true); }
 
 }  // namespace bifctl

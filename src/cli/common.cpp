@@ -14,8 +14,7 @@ void AddCommonOptions(CLI::App* cmd, CommonArgs* a, bool with_csv) {
                   "model file (.toml) or built-in name (hp115, lorenz, "
                   "brusselator)")
       ->required();
-  cmd->add_option("--set", a->sets,
-                  "override a parameter, name=value (angles also as 15deg)");
+  cmd->add_option("--set", a->sets, "override a parameter, name=value (angles also as 15deg)");
   cmd->add_option("--x0", a->x0, "initial guess of a state, name=value");
   cmd->add_option("--input", a->inputs, "constant control input, name=value");
   cmd->add_option("--json", a->json_path, "write the full result as JSON");
@@ -30,22 +29,20 @@ void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_option("--ds", b->ds, "initial arclength step")->capture_default_str();
   cmd->add_option("--ds-min", b->ds_min, "minimum step")->capture_default_str();
   cmd->add_option("--ds-max", b->ds_max, "maximum step")->capture_default_str();
-  cmd->add_option("--max-steps", b->max_steps, "maximum number of steps")
-      ->capture_default_str();
-  cmd->add_option("--max-norm", b->max_norm, "stop when |x| exceeds this")
-      ->capture_default_str();
+  cmd->add_option("--max-steps", b->max_steps, "maximum number of steps")->capture_default_str();
+  cmd->add_option("--max-norm", b->max_norm, "stop when |x| exceeds this")->capture_default_str();
   cmd->add_flag("--no-detect", b->no_detect, "do not detect bifurcations");
   cmd->add_flag("--switch", b->switch_branches,
                 "at each branch point, also continue the other branch");
-  cmd->add_option("--every", b->every,
-                  "print every N-th point (default: about 30 rows)");
+  cmd->add_option("--every", b->every, "print every N-th point (default: about 30 rows)");
 }
 
 double ParseOptionValue(const std::string& text, const std::string& option) {
   if (auto v = ParseValue(text)) return *v;
-  throw InputError(fmt::format("{}: '{}' is not a number (examples: 0.25, "
-                               "-1e-3, 15deg)",
-                               option, text));
+  throw InputError(
+      fmt::format("{}: '{}' is not a number (examples: 0.25, "
+                  "-1e-3, 15deg)",
+                  option, text));
 }
 
 Setup PrepareModel(const CommonArgs& a) {
@@ -55,12 +52,10 @@ Setup PrepareModel(const CommonArgs& a) {
   s.at = OperatingPoint::Defaults(*s.model);
   for (const auto& text : a.sets) {
     const auto [name, value] = ParseAssignment(text, "--set");
-    if (!info.FindParameter(name) &&
-        (info.FindState(name) || info.FindInput(name))) {
+    if (!info.FindParameter(name) && (info.FindState(name) || info.FindInput(name))) {
       const bool state = info.FindState(name).has_value();
-      throw InputError(fmt::format(
-          "--set {}: '{}' is a {}, not a parameter (use {})", text, name,
-          state ? "state" : "input", state ? "--x0" : "--input"));
+      throw InputError(fmt::format("--set {}: '{}' is a {}, not a parameter (use {})", text, name,
+                                   state ? "state" : "input", state ? "--x0" : "--input"));
     }
     s.at.p[info.ParameterIndex(name)] = value;
   }
@@ -76,8 +71,7 @@ Setup PrepareModel(const CommonArgs& a) {
   return s;
 }
 
-ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from,
-                                            double to) {
+ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from, double to) {
   if (from == to) throw InputError("--from and --to must differ");
   ContinuationOptions o;
   o.initial_step = b.ds;
@@ -94,8 +88,7 @@ ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from,
   return o;
 }
 
-void WriteOutputs(const CommonArgs& a, const nlohmann::json& j,
-                  const std::string& csv) {
+void WriteOutputs(const CommonArgs& a, const nlohmann::json& j, const std::string& csv) {
   if (!a.json_path.empty()) WriteFileAtomically(a.json_path, j.dump(2) + "\n");
   if (!a.csv_path.empty()) WriteFileAtomically(a.csv_path, csv);
 }

@@ -48,8 +48,7 @@ std::shared_ptr<const TextModel> SourceOf(const ModelPtr& model) {
 std::string SideBySide(const HopfDesign& d, const DesignVerification& v) {
   const HopfNormalForm& o = d.open_loop;
   const HopfNormalForm& c = v.closed_loop;
-  std::string out = fmt::format("\n{:<34} {:>18} {:>18}\n", "", "open loop",
-                                "closed loop");
+  std::string out = fmt::format("\n{:<34} {:>18} {:>18}\n", "", "open loop", "closed loop");
   auto row = [&](const std::string& name, double a, double b) {
     auto cell = [](double v) {
       return std::isnan(v) ? std::string("none") : fmt::format("{:.10g}", v);
@@ -78,25 +77,23 @@ std::string SideBySide(const HopfDesign& d, const DesignVerification& v) {
 class DesignCommand : public Command {
  public:
   CLI::App* Add(CLI::App& app) override {
-    auto* cmd = app.add_subcommand(
-        "design",
-        "design purely nonlinear feedback that reaches a stability coefficient, "
-        "verify it on the closed loop, export it");
+    auto* cmd =
+        app.add_subcommand("design",
+                           "design purely nonlinear feedback that reaches a stability coefficient, "
+                           "verify it on the closed loop, export it");
     cmd->add_option("MODEL", args_.model, "model file or built-in name")->required();
     cmd->add_option("--set", args_.sets, "override a parameter, name=value");
     cmd->add_option("--x0", args_.x0, "initial guess of a state, name=value");
     cmd->add_option("--param", parameter_, "bifurcation parameter")->required();
-    cmd->add_option("--input", inputs_, "control input the law may drive (repeat)")
-        ->required();
+    cmd->add_option("--input", inputs_, "control input the law may drive (repeat)")->required();
     cmd->add_option("--measure", measured_,
                     "states the law may use, comma-separated (default: all)");
     cmd->add_option("--terms", terms_, "quadratic,cubic (default both)");
     auto* beta2 = cmd->add_option("--target-beta2", target_beta2_,
                                   "closed-loop beta2 to reach (pitchfork: beta2, "
                                   "transcritical: beta1)");
-    auto* amplitude = cmd->add_option(
-        "--target-amplitude", target_amplitude_,
-        "orbit amplitude of the normalising state to reach at --at");
+    auto* amplitude = cmd->add_option("--target-amplitude", target_amplitude_,
+                                      "orbit amplitude of the normalising state to reach at --at");
     cmd->add_option("--at", at_, "mu - mu_c of the target amplitude (e.g. -0.025)");
     beta2->excludes(amplitude);
     cmd->add_option("--weight", weights_,
@@ -132,8 +129,8 @@ class DesignCommand : public Command {
 
     const HopfDesign d = DesignHopfControl(s.model, guess, parameter, options);
     out << fmt::format("Hopf point of {} at {} = {:.12g} (omega = {:.8g}, beta2 = {:.8g}, {})\n",
-                       info.name, d.open_loop.parameter_name, d.open_loop.mu_c,
-                       d.open_loop.omega, d.open_loop.beta2,
+                       info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.open_loop.omega,
+                       d.open_loop.beta2,
                        d.open_loop.supercritical() ? "supercritical" : "subcritical");
     out << FormatSeries(d);
     out << FormatPolynomial(d);
@@ -143,7 +140,8 @@ class DesignCommand : public Command {
       return 1;
     }
     out << "\nLaw (smallest gains, weighted 2-norm " << fmt::format("{:.6g}", d.law.gains.norm())
-        << "):\n" << Indent(LawText(d));
+        << "):\n"
+        << Indent(LawText(d));
 
     // The closed loop as a model file, analysed from scratch.
     // The open-loop file with the parameter values of this run, and the
@@ -161,8 +159,8 @@ class DesignCommand : public Command {
     file.comment = fmt::format(
         "Closed loop written by `bifctl design`: {} with purely nonlinear feedback\n"
         "designed at {} = {:.12g} for beta2 = {:.10g} (open loop {:.10g}).\n{}",
-        info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.target_beta2,
-        d.open_loop.beta2, LawText(d));
+        info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.target_beta2, d.open_loop.beta2,
+        LawText(d));
     const std::string closed_loop = WriteClosedLoopToml(file);
     const double span = 0.1 * std::max(0.1, std::abs(d.open_loop.mu_c));
     const DesignVerification v =
@@ -173,16 +171,15 @@ class DesignCommand : public Command {
                        v.mu_c_unchanged ? "unchanged" : "MOVED", v.beta2_error,
                        v.beta2_on_target ? "on target" : "OFF TARGET");
 
-    json report = {{"model", ToJson(info)},
-                   {"open_loop", ToJson(d.design_model->info(), d.open_loop)},
-                   {"closed_loop", ToJson(d.design_model->info(), v.closed_loop)},
-                   {"law", LawJson(d)},
-                   {"series", SeriesJson(d)},
-                   {"beta2_polynomial", PolynomialJson(d)},
-                   {"verification",
-                    {{"mu_c_shift", v.mu_c_shift},
-                     {"beta2_error", v.beta2_error},
-                     {"passed", v.passed()}}}};
+    json report = {
+        {"model", ToJson(info)},
+        {"open_loop", ToJson(d.design_model->info(), d.open_loop)},
+        {"closed_loop", ToJson(d.design_model->info(), v.closed_loop)},
+        {"law", LawJson(d)},
+        {"series", SeriesJson(d)},
+        {"beta2_polynomial", PolynomialJson(d)},
+        {"verification",
+         {{"mu_c_shift", v.mu_c_shift}, {"beta2_error", v.beta2_error}, {"passed", v.passed()}}}};
     if (!out_dir_.empty()) {
       std::filesystem::create_directories(out_dir_);
       const std::string base = out_dir_ + "/";
@@ -235,8 +232,7 @@ class DesignCommand : public Command {
     for (const auto& text : weights_) {
       const size_t eq = text.rfind('=');
       if (eq == std::string::npos) throw InputError("--weight expects NAME=w, got '" + text + "'");
-      o.weights.emplace_back(text.substr(0, eq),
-                             ParseOptionValue(text.substr(eq + 1), "--weight"));
+      o.weights.emplace_back(text.substr(0, eq), ParseOptionValue(text.substr(eq + 1), "--weight"));
     }
     if (!washout_.empty()) o.washout = ParseOptionValue(washout_, "--washout");
     o.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
@@ -267,8 +263,8 @@ class DesignCommand : public Command {
                     std::ostream& out) const {
     const StationaryDesign d = DesignStationaryControl(s.model, at, o);
     const char* name = d.kind == BranchPointKind::kPitchfork ? "beta2" : "beta1";
-    out << fmt::format("{} point: {} = {:.10g} open loop, target {:.10g}\n",
-                       ToString(d.kind), name, d.open_loop_coefficient, d.target);
+    out << fmt::format("{} point: {} = {:.10g} open loop, target {:.10g}\n", ToString(d.kind), name,
+                       d.open_loop_coefficient, d.target);
     if (d.status == DesignStatus::kUnreachable) throw NumericalError(d.message);
     for (size_t j = 0; j < d.law.inputs.size(); ++j)
       out << "  " << d.law.input_names[j] << " = " << d.law.Formula(static_cast<int>(j)) << "\n";
@@ -304,8 +300,7 @@ class DesignCommand : public Command {
                          d.closed_loop_beta2);
       for (int k = 0; k < d.law.gains.size(); ++k) out << fmt::format(" {:>16.8g}", d.law.gains[k]);
       out << "\n";
-      rows.push_back({{"value", values[i]}, {"mu_c", d.open_loop.mu_c},
-                      {"law", LawJson(d)}});
+      rows.push_back({{"value", values[i]}, {"mu_c", d.open_loop.mu_c}, {"law", LawJson(d)}});
     }
     WriteOutputs(args_, {{"schedule", sd.scheduled_parameter}, {"designs", rows}}, "");
     return 0;
@@ -324,19 +319,18 @@ class DesignCommand : public Command {
       out += fmt::format("  {}: gamma = [", in.name);
       for (int i = 0; i < in.gamma.size(); ++i)
         out += fmt::format("{}{:.6g}", i ? ", " : "", in.gamma[i]);
-      out += fmt::format("], l gamma = {} ({}), condition (3.7) = {:.6g}\n",
-                         FormatComplex(in.l_gamma),
-                         std::abs(in.l_gamma) > 1e-12 ? "critical mode controllable"
-                                                       : "uncontrollable",
-                         in.condition_3_7);
+      out += fmt::format(
+          "], l gamma = {} ({}), condition (3.7) = {:.6g}\n", FormatComplex(in.l_gamma),
+          std::abs(in.l_gamma) > 1e-12 ? "critical mode controllable" : "uncontrollable",
+          in.condition_3_7);
     }
     return out;
   }
 
   static std::string FormatPolynomial(const HopfDesign& d) {
     const QuadraticPolynomial& q = d.beta2_of_gains;
-    std::string out = fmt::format("\nClosed-loop beta2 as a polynomial in the gains:\n  beta2 = {:.10g}",
-                                  q.constant);
+    std::string out = fmt::format(
+        "\nClosed-loop beta2 as a polynomial in the gains:\n  beta2 = {:.10g}", q.constant);
     const double scale = std::max(1.0, std::abs(q.constant));
     for (int k = 0; k < q.linear.size(); ++k)
       if (std::abs(q.linear[k]) > 1e-12 * scale)
@@ -346,8 +340,8 @@ class DesignCommand : public Command {
       for (int j = i; j < q.linear.size(); ++j) {
         const double h = (i == j ? 1.0 : 2.0) * q.quadratic(i, j);
         if (std::abs(h) > 1e-12 * scale)
-          out += fmt::format(" {} {:.6g} {}*{}", h < 0 ? "-" : "+", std::abs(h),
-                             d.law.GainName(i), d.law.GainName(j));
+          out += fmt::format(" {} {:.6g} {}*{}", h < 0 ? "-" : "+", std::abs(h), d.law.GainName(i),
+                             d.law.GainName(j));
       }
     return out + "\n";
   }
@@ -355,10 +349,11 @@ class DesignCommand : public Command {
   static json SeriesJson(const HopfDesign& d) {
     json a = json::array();
     for (const auto& in : d.series.inputs) {
-      a.push_back({{"input", in.name},
-                   {"gamma", std::vector<double>(in.gamma.data(), in.gamma.data() + in.gamma.size())},
-                   {"l_gamma", {{"re", in.l_gamma.real()}, {"im", in.l_gamma.imag()}}},
-                   {"condition_3_7", in.condition_3_7}});
+      a.push_back(
+          {{"input", in.name},
+           {"gamma", std::vector<double>(in.gamma.data(), in.gamma.data() + in.gamma.size())},
+           {"l_gamma", {{"re", in.l_gamma.real()}, {"im", in.l_gamma.imag()}}},
+           {"condition_3_7", in.condition_3_7}});
     }
     return a;
   }
@@ -366,7 +361,8 @@ class DesignCommand : public Command {
   static json PolynomialJson(const HopfDesign& d) {
     const QuadraticPolynomial& q = d.beta2_of_gains;
     json names = json::array();
-    for (size_t k = 0; k < d.law.monomials.size(); ++k) names.push_back(d.law.GainName(static_cast<int>(k)));
+    for (size_t k = 0; k < d.law.monomials.size(); ++k)
+      names.push_back(d.law.GainName(static_cast<int>(k)));
     json quadratic = json::array();
     for (int i = 0; i < q.quadratic.rows(); ++i)
       quadratic.push_back(std::vector<double>(q.quadratic.row(i).data(),
@@ -382,8 +378,8 @@ class DesignCommand : public Command {
   CommonArgs args_;
   std::string parameter_;
   std::vector<std::string> inputs_, measured_, terms_, weights_;
-  std::string target_beta2_, target_amplitude_, at_, washout_, near_, from_, to_, point_,
-      schedule_, normalise_, out_dir_;
+  std::string target_beta2_, target_amplitude_, at_, washout_, near_, from_, to_, point_, schedule_,
+      normalise_, out_dir_;
 };
 
 }  // namespace

@@ -14,8 +14,7 @@ namespace {
 class EquilibriumCommand : public Command {
  public:
   CLI::App* Add(CLI::App& app) override {
-    auto* cmd = app.add_subcommand("equilibrium",
-                                   "solve for an equilibrium by damped Newton");
+    auto* cmd = app.add_subcommand("equilibrium", "solve for an equilibrium by damped Newton");
     AddCommonOptions(cmd, &args_, false);
     return cmd;
   }
@@ -38,8 +37,6 @@ class EquilibriumCommand : public Command {
 
 }  // namespace
 
-std::unique_ptr<Command> MakeEquilibriumCommand() {
-  return std::make_unique<EquilibriumCommand>();
-}
+std::unique_ptr<Command> MakeEquilibriumCommand() { return std::make_unique<EquilibriumCommand>(); }
 
 }  // namespace bifctl

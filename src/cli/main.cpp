@@ -2,6 +2,4 @@
 
 #include "bifctl/cli/app.hpp"
 
-int main(int argc, char** argv) {
-  return bifctl::RunCli(argc, argv, std::cout, std::cerr);
-}
+int main(int argc, char** argv) { return bifctl::RunCli(argc, argv, std::cout, std::cerr); }

@@ -12,20 +12,25 @@ namespace bifctl {
 
 std::string ToString(PointType t) {
   switch (t) {
-    case PointType::kRegular: return "";
-    case PointType::kStart: return "start";
-    case PointType::kEnd: return "end";
-    case PointType::kFold: return "LP";
-    case PointType::kHopf: return "HB";
-    case PointType::kBranchPoint: return "BP";
+    case PointType::kRegular:
+      return "";
+    case PointType::kStart:
+      return "start";
+    case PointType::kEnd:
+      return "end";
+    case PointType::kFold:
+      return "LP";
+    case PointType::kHopf:
+      return "HB";
+    case PointType::kBranchPoint:
+      return "BP";
   }
   return "";
 }
 
 std::optional<PointType> PointTypeFromString(const std::string& s) {
-  for (PointType t : {PointType::kRegular, PointType::kStart, PointType::kEnd,
-                      PointType::kFold, PointType::kHopf,
-                      PointType::kBranchPoint}) {
+  for (PointType t : {PointType::kRegular, PointType::kStart, PointType::kEnd, PointType::kFold,
+                      PointType::kHopf, PointType::kBranchPoint}) {
     if (ToString(t) == s) return t;
   }
   return std::nullopt;
@@ -33,12 +38,18 @@ std::optional<PointType> PointTypeFromString(const std::string& s) {
 
 std::string ToString(ContinuationTermination t) {
   switch (t) {
-    case ContinuationTermination::kRunning: return "running";
-    case ContinuationTermination::kParameterBound: return "parameter_bound";
-    case ContinuationTermination::kMaxSteps: return "max_steps";
-    case ContinuationTermination::kStateNormBound: return "state_norm_bound";
-    case ContinuationTermination::kStepTooSmall: return "step_too_small";
-    case ContinuationTermination::kSingular: return "singular";
+    case ContinuationTermination::kRunning:
+      return "running";
+    case ContinuationTermination::kParameterBound:
+      return "parameter_bound";
+    case ContinuationTermination::kMaxSteps:
+      return "max_steps";
+    case ContinuationTermination::kStateNormBound:
+      return "state_norm_bound";
+    case ContinuationTermination::kStepTooSmall:
+      return "step_too_small";
+    case ContinuationTermination::kSingular:
+      return "singular";
   }
   return "";
 }
@@ -49,23 +60,19 @@ bool ContinuationOptions::IsValid(std::string* why) const {
     return false;
   };
   if (!(min_step > 0)) return fail("the minimum step must be positive");
-  if (!(max_step >= min_step))
-    return fail("the maximum step must be at least the minimum step");
+  if (!(max_step >= min_step)) return fail("the maximum step must be at least the minimum step");
   if (!(initial_step >= min_step && initial_step <= max_step))
-    return fail(fmt::format("the initial step {} must lie between the "
-                            "minimum {} and maximum {} steps",
-                            initial_step, min_step, max_step));
+    return fail(
+        fmt::format("the initial step {} must lie between the "
+                    "minimum {} and maximum {} steps",
+                    initial_step, min_step, max_step));
   if (max_steps < 1) return fail("the maximum number of steps must be >= 1");
-  if (!(parameter_min < parameter_max))
-    return fail("the parameter range is empty");
+  if (!(parameter_min < parameter_max)) return fail("the parameter range is empty");
   if (!(max_state_norm > 0)) return fail("the state norm bound must be > 0");
-  if (direction != 1 && direction != -1)
-    return fail("the direction must be +1 or -1");
+  if (direction != 1 && direction != -1) return fail("the direction must be +1 or -1");
   if (!(newton_tolerance > 0)) return fail("the Newton tolerance must be > 0");
-  if (newton_max_iterations < 1)
-    return fail("the Newton iteration limit must be >= 1");
-  if (!(locate_tolerance > 0))
-    return fail("the location tolerance must be positive");
+  if (newton_max_iterations < 1) return fail("the Newton iteration limit must be >= 1");
+  if (!(locate_tolerance > 0)) return fail("the location tolerance must be positive");
   return true;
 }
 
@@ -122,12 +129,9 @@ struct Continuation::State {
   }
 
   // Newton on [f(y); t0 . (y - y0) - sigma] = 0 from y_guess.
-  std::optional<Eigen::VectorXd> Correct(const Eigen::VectorXd& y_guess,
-                                         const Eigen::VectorXd& y0,
-                                         const Eigen::VectorXd& t0,
-                                         double sigma, double tolerance,
-                                         int max_iterations,
-                                         int* iterations) const {
+  std::optional<Eigen::VectorXd> Correct(const Eigen::VectorXd& y_guess, const Eigen::VectorXd& y0,
+                                         const Eigen::VectorXd& t0, double sigma, double tolerance,
+                                         int max_iterations, int* iterations) const {
     Eigen::VectorXd y = y_guess;
     Eigen::MatrixXd M(n + 1, n + 1);
     Eigen::VectorXd G(n + 1);
@@ -144,8 +148,7 @@ struct Continuation::State {
       if (!dy.allFinite()) return std::nullopt;
       y += dy;
       if (iterations) *iterations = it + 1;
-      const double size = dy.lpNorm<Eigen::Infinity>() /
-                          std::max(1.0, y.lpNorm<Eigen::Infinity>());
+      const double size = dy.lpNorm<Eigen::Infinity>() / std::max(1.0, y.lpNorm<Eigen::Infinity>());
       if (size < tolerance && f.lpNorm<Eigen::Infinity>() < 1e3 * tolerance) {
         return y;
       }
@@ -176,9 +179,8 @@ struct Continuation::State {
     const Eigen::MatrixXd dJ = JacobianDerivative(*model, at, d.t.head(n), tp);
     d.eigenvalue_rate.resize(n);
     for (int k = 0; k < n; ++k) {
-      d.eigenvalue_rate[k] =
-          (d.spectrum.left.row(k) * dJ.cast<std::complex<double>>() *
-           d.spectrum.right.col(k))(0, 0);
+      d.eigenvalue_rate[k] = (d.spectrum.left.row(k) * dJ.cast<std::complex<double>>() *
+                              d.spectrum.right.col(k))(0, 0);
     }
     return d;
   }
@@ -198,8 +200,7 @@ struct Continuation::State {
   }
 
   // Nearest eigenvalue of `s` to `target` among those with Im >= 0.
-  static std::complex<double> Nearest(const Spectrum& s,
-                                      std::complex<double> target) {
+  static std::complex<double> Nearest(const Spectrum& s, std::complex<double> target) {
     std::complex<double> best = s.eigenvalues[0];
     double distance = std::numeric_limits<double>::infinity();
     for (int k = 0; k < s.eigenvalues.size(); ++k) {
@@ -214,18 +215,15 @@ struct Continuation::State {
   }
 
   // Matches eigenvalues of `next` to those of `prev` over a step h.
-  std::vector<int> Match(const PointData& prev, const PointData& next,
-                         double h) const {
+  std::vector<int> Match(const PointData& prev, const PointData& next, double h) const {
     std::vector<int> match(n, -1);
     std::vector<char> used(n, 0);
     // Greedy on all pair distances, smallest first.
     std::vector<std::tuple<double, int, int>> pairs;
     for (int k = 0; k < n; ++k) {
-      const auto predicted =
-          prev.spectrum.eigenvalues[k] + h * prev.eigenvalue_rate[k];
+      const auto predicted = prev.spectrum.eigenvalues[k] + h * prev.eigenvalue_rate[k];
       for (int j = 0; j < n; ++j)
-        pairs.emplace_back(std::abs(next.spectrum.eigenvalues[j] - predicted),
-                           k, j);
+        pairs.emplace_back(std::abs(next.spectrum.eigenvalues[j] - predicted), k, j);
     }
     std::sort(pairs.begin(), pairs.end());
     for (const auto& [dist, k, j] : pairs) {
@@ -241,24 +239,26 @@ struct Continuation::State {
   }
 
   // Test-function value of an event type at a corrected point.
-  double Psi(PointType type, const PointData& d,
-             std::complex<double>* tracked) const {
+  double Psi(PointType type, const PointData& d, std::complex<double>* tracked) const {
     switch (type) {
-      case PointType::kFold: return d.t[n];
-      case PointType::kBranchPoint: return d.bordered_det;
+      case PointType::kFold:
+        return d.t[n];
+      case PointType::kBranchPoint:
+        return d.bordered_det;
       case PointType::kHopf: {
         *tracked = Nearest(d.spectrum, *tracked);
         return tracked->real();
       }
-      default: return 0.0;
+      default:
+        return 0.0;
     }
   }
 
   // Corrected point at arclength sigma from the current point.
   std::optional<PointData> PointAt(double sigma) const {
     const Eigen::VectorXd guess = current.y + sigma * current.t;
-    auto y = Correct(guess, current.y, current.t, sigma,
-                     std::min(1e-13, options.newton_tolerance), 25, nullptr);
+    auto y = Correct(guess, current.y, current.t, sigma, std::min(1e-13, options.newton_tolerance),
+                     25, nullptr);
     if (!y) return std::nullopt;
     return Analyse(*y, current.t);
   }
@@ -315,8 +315,8 @@ struct Continuation::State {
     if ((prev.t[n] > 0) != (next.t[n] > 0))
       events.push_back({PointType::kFold, 0, h, prev.t[n], next.t[n], {}, {}});
     if ((prev.bordered_det > 0) != (next.bordered_det > 0))
-      events.push_back({PointType::kBranchPoint, 0, h, prev.bordered_det,
-                        next.bordered_det, {}, {}});
+      events.push_back(
+          {PointType::kBranchPoint, 0, h, prev.bordered_det, next.bordered_det, {}, {}});
     const std::vector<int> match = Match(prev, next, h);
     const double tol0 = FrequencyTolerance(prev), tol1 = FrequencyTolerance(next);
     for (int k = 0; k < n; ++k) {
@@ -352,9 +352,8 @@ struct Continuation::State {
       for (double s : roots) {
         if (!(s > 0 && s < 1)) continue;
         const double s2 = s * s, s3 = s2 * s;
-        const double value = (2 * s3 - 3 * s2 + 1) * v0 +
-                             (s3 - 2 * s2 + s) * d0 + (-2 * s3 + 3 * s2) * v1 +
-                             (s3 - s2) * d1;
+        const double value = (2 * s3 - 3 * s2 + 1) * v0 + (s3 - 2 * s2 + s) * d0 +
+                             (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * d1;
         if ((value > 0) == (v0 > 0)) continue;
         // Confirm on the branch itself before reporting two crossings.
         auto mid = PointAt(s * h);
@@ -371,8 +370,8 @@ struct Continuation::State {
   }
 };
 
-Continuation::Continuation(ModelPtr model, const OperatingPoint& start,
-                           int parameter, const ContinuationOptions& options,
+Continuation::Continuation(ModelPtr model, const OperatingPoint& start, int parameter,
+                           const ContinuationOptions& options,
                            std::optional<Eigen::VectorXd> initial_tangent)
     : state_(std::make_unique<State>()) {
   std::string why;
@@ -391,19 +390,17 @@ Continuation::Continuation(ModelPtr model, const OperatingPoint& start,
   s.branch.base = start;
   const double mu0 = start.p[parameter];
   if (mu0 < options.parameter_min || mu0 > options.parameter_max) {
-    throw InputError(fmt::format(
-        "the starting value {} = {} lies outside the continuation range "
-        "[{}, {}]",
-        s.branch.parameter_name, mu0, options.parameter_min,
-        options.parameter_max));
+    throw InputError(
+        fmt::format("the starting value {} = {} lies outside the continuation range "
+                    "[{}, {}]",
+                    s.branch.parameter_name, mu0, options.parameter_min, options.parameter_max));
   }
   NewtonOptions newton;
   newton.residual_tolerance = options.newton_tolerance;
   const EquilibriumResult eq = SolveEquilibrium(*s.model, start, newton);
   if (!eq.converged()) {
-    throw NumericalError(fmt::format(
-        "no equilibrium at the start of the branch ({} = {}): {}",
-        s.branch.parameter_name, mu0, eq.message));
+    throw NumericalError(fmt::format("no equilibrium at the start of the branch ({} = {}): {}",
+                                     s.branch.parameter_name, mu0, eq.message));
   }
   Eigen::VectorXd y(s.n + 1);
   y.head(s.n) = eq.point.x;
@@ -484,7 +481,13 @@ void Continuation::Step() {
         h = c;
         break;
       }
-      if ((fc > 0) == (fa > 0)) { a = c; fa = fc; } else { b = c; fb = fc; }
+      if ((fc > 0) == (fa > 0)) {
+        a = c;
+        fa = fc;
+      } else {
+        b = c;
+        fb = fc;
+      }
       h = c;
     }
     if (hit) {
@@ -528,8 +531,8 @@ void Continuation::Step() {
 
   if (at_bound) {
     branch.termination = ContinuationTermination::kParameterBound;
-    branch.message = fmt::format("reached the end of the range, {} = {}",
-                                 branch.parameter_name, next.y[n]);
+    branch.message =
+        fmt::format("reached the end of the range, {} = {}", branch.parameter_name, next.y[n]);
     branch.points.back().type = PointType::kEnd;
     return;
   }
@@ -544,14 +547,12 @@ void Continuation::Step() {
 Branch Continue(ModelPtr model, const OperatingPoint& start, int parameter,
                 const ContinuationOptions& options,
                 std::optional<Eigen::VectorXd> initial_tangent) {
-  Continuation c(std::move(model), start, parameter, options,
-                 std::move(initial_tangent));
+  Continuation c(std::move(model), start, parameter, options, std::move(initial_tangent));
   while (!c.done()) c.Step();
   return c.TakeBranch();
 }
 
-Eigen::VectorXd BranchSwitchTangent(const Model& model, const Branch& branch,
-                                    int point_index) {
+Eigen::VectorXd BranchSwitchTangent(const Model& model, const Branch& branch, int point_index) {
   const BranchPoint& bp = branch.points[point_index];
   const OperatingPoint at = branch.At(point_index);
   const int n = static_cast<int>(bp.x.size());

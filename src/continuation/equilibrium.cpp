@@ -24,17 +24,21 @@ bool NewtonOptions::IsValid(std::string* why) const {
 
 std::string ToString(NewtonTermination t) {
   switch (t) {
-    case NewtonTermination::kConverged: return "converged";
-    case NewtonTermination::kMaxIterations: return "max_iterations";
-    case NewtonTermination::kSingularJacobian: return "singular_jacobian";
-    case NewtonTermination::kLineSearchFailed: return "line_search_failed";
-    case NewtonTermination::kNonFinite: return "non_finite";
+    case NewtonTermination::kConverged:
+      return "converged";
+    case NewtonTermination::kMaxIterations:
+      return "max_iterations";
+    case NewtonTermination::kSingularJacobian:
+      return "singular_jacobian";
+    case NewtonTermination::kLineSearchFailed:
+      return "line_search_failed";
+    case NewtonTermination::kNonFinite:
+      return "non_finite";
   }
   return "";
 }
 
-EquilibriumResult SolveEquilibrium(const Model& model,
-                                   const OperatingPoint& start,
+EquilibriumResult SolveEquilibrium(const Model& model, const OperatingPoint& start,
                                    const NewtonOptions& options) {
   RequireFinite(model, start, "at the initial guess");
   EquilibriumResult result;
@@ -73,8 +77,7 @@ EquilibriumResult SolveEquilibrium(const Model& model,
     for (int k = 0; k < 30; ++k, lambda *= 0.5) {
       trial.x = x + lambda * dx;
       trial_f = Rhs(model, trial);
-      if (trial_f.allFinite() &&
-          norm(trial_f) < (1.0 - 1e-4 * lambda) * result.residual) {
+      if (trial_f.allFinite() && norm(trial_f) < (1.0 - 1e-4 * lambda) * result.residual) {
         accepted = true;
         break;
       }
@@ -82,23 +85,20 @@ EquilibriumResult SolveEquilibrium(const Model& model,
     ++result.iterations;
     if (!accepted) {
       // A full step that lands within rounding of the root is still fine.
-      result.termination = trial_f.allFinite()
-                               ? NewtonTermination::kLineSearchFailed
-                               : NewtonTermination::kNonFinite;
-      result.message =
-          trial_f.allFinite()
-              ? fmt::format("the damped Newton step cannot reduce the "
-                            "residual {:.3e} further",
-                            result.residual)
-              : "the model is not finite along the Newton direction";
+      result.termination = trial_f.allFinite() ? NewtonTermination::kLineSearchFailed
+                                               : NewtonTermination::kNonFinite;
+      result.message = trial_f.allFinite() ? fmt::format(
+                                                 "the damped Newton step cannot reduce the "
+                                                 "residual {:.3e} further",
+                                                 result.residual)
+                                           : "the model is not finite along the Newton direction";
       break;
     }
     x = trial.x;
     f = trial_f;
     const double step =
         (lambda * dx).cwiseQuotient(x.cwiseAbs().cwiseMax(1.0)).lpNorm<Eigen::Infinity>();
-    if (step <= options.step_tolerance &&
-        norm(f) <= 1e3 * options.residual_tolerance) {
+    if (step <= options.step_tolerance && norm(f) <= 1e3 * options.residual_tolerance) {
       result.residual = norm(f);
       result.jacobian = StateJacobian(model, result.point);
       break;

@@ -16,47 +16,42 @@ ClosedLoopModel::ClosedLoopModel(ModelPtr open_loop, FeedbackLaw law)
 }
 
 template <class T>
-void ClosedLoopModel::EvaluateGeneric(const T* x, const T* p, const T* u,
-                                      T* f) const {
+void ClosedLoopModel::EvaluateGeneric(const T* x, const T* p, const T* u, T* f) const {
   std::vector<T> total(u, u + info_.input_count());
   law_.AddTo(x, total.data());
   open_loop_->Evaluate(x, p, total.data(), f);
 }
 
-void ClosedLoopModel::Evaluate(const double* x, const double* p, const double* u,
-                               double* f) const {
+void ClosedLoopModel::Evaluate(const double* x, const double* p, const double* u, double* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void ClosedLoopModel::Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                               Dual* f) const {
+void ClosedLoopModel::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void ClosedLoopModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                               Jet2* f) const {
+void ClosedLoopModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void ClosedLoopModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                               const ComplexJet3* u, ComplexJet3* f) const {
+void ClosedLoopModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                               ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 
-WashoutModel::WashoutModel(ModelPtr open_loop, std::vector<int> filtered_states,
-                           double d)
+WashoutModel::WashoutModel(ModelPtr open_loop, std::vector<int> filtered_states, double d)
     : open_loop_(std::move(open_loop)),
       filtered_(std::move(filtered_states)),
       n_(open_loop_->info().state_count()),
       info_(open_loop_->info()) {
   if (!(d > 0) || !std::isfinite(d)) {
-    throw InputError(fmt::format(
-        "washout filter constant d = {} is not admissible: it must be positive "
-        "and finite (the filter s/(s+d) must be stable)",
-        d));
+    throw InputError(
+        fmt::format("washout filter constant d = {} is not admissible: it must be positive "
+                    "and finite (the filter s/(s+d) must be stable)",
+                    d));
   }
   info_.name += "_washout";
   for (int i : filtered_) {
     const Symbol& s = open_loop_->info().states[i];
-    info_.states.push_back({"z_" + s.name, s.unit + "*s",
-                            "washout filter state of " + s.name, s.value / d});
+    info_.states.push_back(
+        {"z_" + s.name, s.unit + "*s", "washout filter state of " + s.name, s.value / d});
   }
   info_.parameters.push_back(
       {"washout_d", "1/s", "washout filter constant: y = x - d z, s/(s+d)", d});
@@ -73,12 +68,10 @@ template <class T>
 void WashoutModel::EvaluateGeneric(const T* x, const T* p, const T* u, T* f) const {
   open_loop_->Evaluate(x, p, u, f);
   const T& d = p[info_.parameter_count() - 1];
-  for (size_t k = 0; k < filtered_.size(); ++k)
-    f[n_ + k] = x[filtered_[k]] - d * x[n_ + k];
+  for (size_t k = 0; k < filtered_.size(); ++k) f[n_ + k] = x[filtered_[k]] - d * x[n_ + k];
 }
 
-void WashoutModel::Evaluate(const double* x, const double* p, const double* u,
-                            double* f) const {
+void WashoutModel::Evaluate(const double* x, const double* p, const double* u, double* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 void WashoutModel::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const {
@@ -87,8 +80,8 @@ void WashoutModel::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f
 void WashoutModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void WashoutModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                            const ComplexJet3* u, ComplexJet3* f) const {
+void WashoutModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                            ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 
@@ -108,11 +101,9 @@ std::string WriteClosedLoopToml(const ClosedLoopFile& file) {
     for (int i : file.washout_states) {
       const Symbol& x = file.open_loop->info.states[i];
       s.info.states.push_back({"z_" + x.name, x.unit.empty() ? "" : x.unit + "*s",
-                               "washout filter state of " + x.name,
-                               x.value / file.washout_d});
+                               "washout filter state of " + x.name, x.value / file.washout_d});
       s.equations.push_back(x.name + " - washout_d*z_" + x.name);
-      s.definitions.push_back({"y_" + x.name, x.name + " - washout_d*z_" + x.name,
-                               "", ""});
+      s.definitions.push_back({"y_" + x.name, x.name + " - washout_d*z_" + x.name, "", ""});
     }
   }
   // Measurements in the file's symbols: a state (minus a nonzero reference
@@ -136,8 +127,7 @@ std::string WriteClosedLoopToml(const ClosedLoopFile& file) {
       variable[i] = name;
     } else {
       s.info.parameters.push_back({"ref_" + name, s.info.states[state].unit,
-                                   "equilibrium of " + name + " the law is designed at",
-                                   ref});
+                                   "equilibrium of " + name + " the law is designed at", ref});
       variable[i] = "(" + name + " - ref_" + name + ")";
     }
   }
@@ -148,10 +138,10 @@ std::string WriteClosedLoopToml(const ClosedLoopFile& file) {
     const Monomial& m = law.monomials[k];
     const std::string gain = law.GainName(static_cast<int>(k));
     const Symbol& input = file.open_loop->info.inputs[law.inputs[m.input]];
-    s.info.parameters.push_back({gain, "",
-                                 fmt::format("gain of {} in {}", law.MonomialText(static_cast<int>(k)),
-                                             input.name),
-                                 law.gains[k]});
+    s.info.parameters.push_back(
+        {gain, "",
+         fmt::format("gain of {} in {}", law.MonomialText(static_cast<int>(k)), input.name),
+         law.gains[k]});
     std::string term = gain;
     for (int f : m.factors) term += "*" + variable[f];
     std::string& text = formula[m.input];

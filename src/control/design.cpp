@@ -12,9 +12,12 @@ namespace bifctl {
 
 std::string ToString(TermKind t) {
   switch (t) {
-    case TermKind::kLinear: return "linear";
-    case TermKind::kQuadratic: return "quadratic";
-    case TermKind::kCubic: return "cubic";
+    case TermKind::kLinear:
+      return "linear";
+    case TermKind::kQuadratic:
+      return "quadratic";
+    case TermKind::kCubic:
+      return "cubic";
   }
   return "";
 }
@@ -35,9 +38,10 @@ bool DesignOptions::IsValid(std::string* why) const {
     return false;
   }
   if (std::find(terms.begin(), terms.end(), TermKind::kLinear) != terms.end()) {
-    *why = "linear terms move the linearisation and mu_c, so closed-loop beta2 "
-           "is no longer a polynomial in the gains; this design uses purely "
-           "nonlinear laws (--terms quadratic,cubic)";
+    *why =
+        "linear terms move the linearisation and mu_c, so closed-loop beta2 "
+        "is no longer a polynomial in the gains; this design uses purely "
+        "nonlinear laws (--terms quadratic,cubic)";
     return false;
   }
   if (goal.kind == DesignGoalKind::kAmplitude) {
@@ -78,8 +82,8 @@ struct LawSkeleton {
 
 // Inputs, measurements and monomials from the options, for `model` (the
 // augmented model with washout) at the equilibrium x.
-LawSkeleton BuildLaw(const Model& open_loop, const Model& design_model,
-                     const Eigen::VectorXd& x, const DesignOptions& o) {
+LawSkeleton BuildLaw(const Model& open_loop, const Model& design_model, const Eigen::VectorXd& x,
+                     const DesignOptions& o) {
   const ModelInfo& info = open_loop.info();
   LawSkeleton s;
   FeedbackLaw& law = s.law;
@@ -140,9 +144,8 @@ Eigen::VectorXd Weights(const FeedbackLaw& law, const DesignOptions& o) {
       }
     }
     if (!found) {
-      throw InputError(fmt::format(
-          "--weight {}: no such gain (names look like {} or {}:{})", name,
-          law.GainName(0), law.input_names[0], law.MonomialText(0)));
+      throw InputError(fmt::format("--weight {}: no such gain (names look like {} or {}:{})", name,
+                                   law.GainName(0), law.input_names[0], law.MonomialText(0)));
     }
   }
   return w;
@@ -174,15 +177,15 @@ QuadraticPolynomial RecoverPolynomial(const FeedbackLaw& law, double at_zero, F 
       k[i] = k[j] = 1.0;
       const double both = value(k);
       k[i] = k[j] = 0.0;
-      const double h = 0.5 * (both - at_zero - q.linear[i] - q.linear[j] -
-                              q.quadratic(i, i) - q.quadratic(j, j));
+      const double h = 0.5 * (both - at_zero - q.linear[i] - q.linear[j] - q.quadratic(i, i) -
+                              q.quadratic(j, j));
       q.quadratic(i, j) = q.quadratic(j, i) = h;
     }
   }
   // Coefficients that are zero in exact arithmetic come out at rounding
   // level; set them to zero so that such gains stay exactly zero.
-  const double scale = std::max({std::abs(at_zero), q.linear.cwiseAbs().maxCoeff(),
-                                 q.quadratic.cwiseAbs().maxCoeff()});
+  const double scale = std::max(
+      {std::abs(at_zero), q.linear.cwiseAbs().maxCoeff(), q.quadratic.cwiseAbs().maxCoeff()});
   const double noise = 1e-11 * scale;
   for (int i = 0; i < n; ++i) {
     if (std::abs(q.linear[i]) < noise) q.linear[i] = 0.0;
@@ -203,15 +206,14 @@ std::string Unreachable(const HopfDesign& d, const std::string& solver_reason) {
                        controllable ? "controllable" : "critical mode uncontrollable",
                        in.condition_3_7);
   }
-  if (!any_controllable)
-    out += "; with l gamma = 0 only quadratic terms act, through (3.7)";
+  if (!any_controllable) out += "; with l gamma = 0 only quadratic terms act, through (3.7)";
   return out;
 }
 
 }  // namespace
 
-HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess,
-                             int parameter, const DesignOptions& options) {
+HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess, int parameter,
+                             const DesignOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("design: " + why);
   HopfDesign d;
@@ -226,8 +228,7 @@ HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess,
     if (options.measured.empty()) {
       for (int i = 0; i < model->info().state_count(); ++i) filtered.push_back(i);
     } else {
-      for (const auto& name : options.measured)
-        filtered.push_back(model->info().StateIndex(name));
+      for (const auto& name : options.measured) filtered.push_back(model->info().StateIndex(name));
     }
     auto washout = std::make_shared<WashoutModel>(model, filtered, *options.washout);
     at.x = washout->Augment(at.x, *options.washout);
@@ -260,13 +261,13 @@ HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess,
     const double dmu = options.goal.distance, a = options.goal.amplitude;
     d.target_beta2 = -2.0 * alpha * dmu / (a * a);
     if (!(d.target_beta2 < 0)) {
-      throw InputError(fmt::format(
-          "stable orbits of amplitude {} at {} - {} = {} would need beta2 = "
-          "{:.6g} > 0: with d Re(lambda)/d {} = {:.6g} stable orbits lie on the "
-          "side where {} - {} has the sign of {:.6g}; change the sign of --at",
-          a, d.open_loop.parameter_name, d.open_loop.parameter_name, dmu,
-          d.target_beta2, d.open_loop.parameter_name, alpha, d.open_loop.parameter_name,
-          d.open_loop.parameter_name, alpha));
+      throw InputError(
+          fmt::format("stable orbits of amplitude {} at {} - {} = {} would need beta2 = "
+                      "{:.6g} > 0: with d Re(lambda)/d {} = {:.6g} stable orbits lie on the "
+                      "side where {} - {} has the sign of {:.6g}; change the sign of --at",
+                      a, d.open_loop.parameter_name, d.open_loop.parameter_name, dmu,
+                      d.target_beta2, d.open_loop.parameter_name, alpha, d.open_loop.parameter_name,
+                      d.open_loop.parameter_name, alpha));
     }
   } else {
     d.target_beta2 = options.goal.beta2;
@@ -291,9 +292,8 @@ HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess,
   return d;
 }
 
-ScheduledDesign DesignHopfSchedule(ModelPtr model, const OperatingPoint& hopf_guess,
-                                   int parameter, int scheduled,
-                                   const std::vector<double>& values,
+ScheduledDesign DesignHopfSchedule(ModelPtr model, const OperatingPoint& hopf_guess, int parameter,
+                                   int scheduled, const std::vector<double>& values,
                                    const DesignOptions& options) {
   if (scheduled == parameter)
     throw InputError("the scheduling parameter must differ from the bifurcation parameter");
@@ -317,16 +317,14 @@ StationaryDesign DesignStationaryControl(ModelPtr model, const OperatingPoint& a
                                          const DesignOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("design: " + why);
-  if (options.washout)
-    throw InputError("design: washout filters are offered for Hopf designs");
+  if (options.washout) throw InputError("design: washout filters are offered for Hopf designs");
   StationaryDesign d;
   const StationaryCoefficients open =
       ComputeStationaryCoefficients(*model, at, options.normalise_component);
   const double scale = std::max(1.0, std::abs(open.beta2));
   d.kind = std::abs(open.beta1) > 1e-8 * scale ? BranchPointKind::kTranscritical
                                                : BranchPointKind::kPitchfork;
-  d.open_loop_coefficient =
-      d.kind == BranchPointKind::kPitchfork ? open.beta2 : open.beta1;
+  d.open_loop_coefficient = d.kind == BranchPointKind::kPitchfork ? open.beta2 : open.beta1;
   LawSkeleton skeleton = BuildLaw(*model, *model, at.x, options);
   d.law = std::move(skeleton.law);
   auto coefficient_at = [&](const Eigen::VectorXd& gains) {
@@ -339,8 +337,9 @@ StationaryDesign DesignStationaryControl(ModelPtr model, const OperatingPoint& a
   };
   d.coefficient_of_gains = RecoverPolynomial(d.law, d.open_loop_coefficient, coefficient_at);
   if (options.goal.kind != DesignGoalKind::kBeta2)
-    throw InputError("design: a stationary bifurcation takes a target coefficient "
-                     "(--target-beta2, or beta1 at a transcritical point)");
+    throw InputError(
+        "design: a stationary bifurcation takes a target coefficient "
+        "(--target-beta2, or beta1 at a transcritical point)");
   d.target = options.goal.beta2;
   const MinNormSolution solution =
       SolveMinNorm(d.coefficient_of_gains, d.target, Weights(d.law, options));

@@ -59,8 +59,8 @@ std::string LawLatex(const HopfDesign& d) {
   for (size_t j = 0; j < d.law.inputs.size(); ++j)
     out += d.law.LatexFormula(static_cast<int>(j)) + "\n";
   if (!d.washout_states.empty())
-    out += fmt::format("y_i = x_i - {} z_i, \\quad \\dot z_i = x_i - {} z_i\n",
-                       d.washout_d, d.washout_d);
+    out += fmt::format("y_i = x_i - {} z_i, \\quad \\dot z_i = x_i - {} z_i\n", d.washout_d,
+                       d.washout_d);
   return out;
 }
 
@@ -93,7 +93,8 @@ std::string LawCFunction(const HopfDesign& d, const std::string& raw_name) {
         "void {}_washout_derivative(const double x[{}], const double z[{}], double dz[{}]) {{\n",
         name, n, k, k);
     for (int i = 0; i < k; ++i)
-      c += fmt::format("  dz[{0}] = x[{1}] - {2}_WASHOUT_D * z[{0}];\n", i, d.washout_states[i], name);
+      c += fmt::format("  dz[{0}] = x[{1}] - {2}_WASHOUT_D * z[{0}];\n", i, d.washout_states[i],
+                       name);
     c += "}\n\n";
     c += fmt::format("void {}_feedback(const double x[{}], const double z[{}], double u[{}]) {{\n",
                      name, n, k, m);
@@ -120,10 +121,13 @@ std::string LawCFunction(const HopfDesign& d, const std::string& raw_name) {
       if (d.law.monomials[t].input != j || d.law.gains[t] == 0.0) continue;
       const double g = d.law.gains[t];
       std::string term = fmt::format("{:.17g}", std::abs(g));
-      for (int f : d.law.monomials[t].factors) term += " * " + Identifier(d.law.measurements[f].name);
-      sum += sum.empty() ? (g < 0 ? "-" : "") + term : (g < 0 ? "\n         - " : "\n         + ") + term;
+      for (int f : d.law.monomials[t].factors)
+        term += " * " + Identifier(d.law.measurements[f].name);
+      sum += sum.empty() ? (g < 0 ? "-" : "") + term
+                         : (g < 0 ? "\n         - " : "\n         + ") + term;
     }
-    c += fmt::format("  u[{}] = {}; /* {} */\n", j, sum.empty() ? "0.0" : sum, d.law.input_names[j]);
+    c +=
+        fmt::format("  u[{}] = {}; /* {} */\n", j, sum.empty() ? "0.0" : sum, d.law.input_names[j]);
   }
   c += "}\n";
   return c;
@@ -149,19 +153,18 @@ nlohmann::json LawJson(const HopfDesign& d) {
   json state = json::object();
   for (int i = 0; i < d.open_loop.point.x.size(); ++i)
     state[info.states[i].name] = d.open_loop.point.x[i];
-  json j = {{"model", info.name},
-            {"inputs", d.law.input_names},
-            {"measurements", measurements},
-            {"monomials", monomials},
-            {"operating_point",
-             {{"parameter", d.open_loop.parameter_name},
-              {"mu_c", d.open_loop.mu_c},
-              {"state", state}}},
-            {"beta2_open_loop", d.open_loop.beta2},
-            {"beta2_target", d.target_beta2},
-            {"beta2_closed_loop", d.closed_loop_beta2},
-            {"formula", LawText(d)},
-            {"latex", LawLatex(d)}};
+  json j = {
+      {"model", info.name},
+      {"inputs", d.law.input_names},
+      {"measurements", measurements},
+      {"monomials", monomials},
+      {"operating_point",
+       {{"parameter", d.open_loop.parameter_name}, {"mu_c", d.open_loop.mu_c}, {"state", state}}},
+      {"beta2_open_loop", d.open_loop.beta2},
+      {"beta2_target", d.target_beta2},
+      {"beta2_closed_loop", d.closed_loop_beta2},
+      {"formula", LawText(d)},
+      {"latex", LawLatex(d)}};
   if (!d.washout_states.empty()) {
     json states = json::array();
     for (int i : d.washout_states) states.push_back(info.states[i].name);

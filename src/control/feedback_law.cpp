@@ -31,9 +31,8 @@ std::string Variable(const FeedbackLaw& law, int f, bool latex) {
     if (underscore != std::string::npos)
       name = name.substr(0, underscore) + "_{" + name.substr(underscore + 1) + "}";
     static const std::map<std::string, std::string> greek = {
-        {"alpha", "\\alpha"}, {"beta", "\\beta"}, {"phi", "\\phi"},
-        {"theta", "\\theta"}, {"psi", "\\psi"},   {"gamma", "\\gamma"},
-        {"omega", "\\omega"}, {"mu", "\\mu"}};
+        {"alpha", "\\alpha"}, {"beta", "\\beta"},   {"phi", "\\phi"},     {"theta", "\\theta"},
+        {"psi", "\\psi"},     {"gamma", "\\gamma"}, {"omega", "\\omega"}, {"mu", "\\mu"}};
     if (auto it = greek.find(name); it != greek.end()) name = it->second;
     return name;
   }
@@ -86,8 +85,8 @@ std::string FeedbackLaw::LatexFormula(int input, int digits) const {
     std::string term = fmt::format("{:.{}g}", std::abs(g), digits);
     // 1.5e-05 -> 1.5 \times 10^{-5}
     if (const size_t e = term.find('e'); e != std::string::npos)
-      term = term.substr(0, e) + " \\times 10^{" +
-             std::to_string(std::stoi(term.substr(e + 1))) + "}";
+      term =
+          term.substr(0, e) + " \\times 10^{" + std::to_string(std::stoi(term.substr(e + 1))) + "}";
     term += "\\,";
     for (const auto& [f, power] : Powers(monomials[k])) {
       term += Variable(*this, f, true);

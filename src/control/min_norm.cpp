@@ -77,8 +77,9 @@ MinNormSolution SolveMinNorm(const QuadraticPolynomial& q, double target,
   const double wanted = std::abs(gap);
   const double size = g.norm() + H.norm();
   if (size <= 1e-14 * std::max(1.0, std::abs(q.constant))) {
-    s.why = "no allowed term changes the coefficient (every one of its "
-            "polynomial coefficients is zero)";
+    s.why =
+        "no allowed term changes the coefficient (every one of its "
+        "polynomial coefficients is zero)";
     return s;
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (H + H.transpose()));

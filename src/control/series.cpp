@@ -39,8 +39,7 @@ CriticalSeries ComputeCriticalSeries(const Model& model, const HopfNormalForm& h
     const Eigen::VectorXcd w2 =
         0.5 * (Complex(0, 2 * h.omega) * I - L0).partialPivLu().solve(gamma);
     const Eigen::MatrixXcd L1 = in.L1.cast<Complex>();
-    in.condition_3_7 = (-2.0 * lv(Q0(model, at, h.r, w0)) +
-                        lv(Q0(model, at, h.r.conjugate(), w2)) +
+    in.condition_3_7 = (-2.0 * lv(Q0(model, at, h.r, w0)) + lv(Q0(model, at, h.r.conjugate(), w2)) +
                         0.25 * lv(2.0 * L1 * h.r + L1 * h.r.conjugate()))
                            .real();
     s.inputs.push_back(in);

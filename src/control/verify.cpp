@@ -31,10 +31,10 @@ DesignVerification VerifyDesign(const HopfDesign& d, const std::string& closed_l
       best = i;
   }
   if (best < 0) {
-    throw NumericalError(fmt::format(
-        "verification: the closed loop has no Hopf point for {} in [{}, {}] "
-        "({})",
-        d.open_loop.parameter_name, from, to, branch.message));
+    throw NumericalError(
+        fmt::format("verification: the closed loop has no Hopf point for {} in [{}, {}] "
+                    "({})",
+                    d.open_loop.parameter_name, from, to, branch.message));
   }
   HopfOptions options_hopf;
   options_hopf.normalise_component = d.open_loop.normalise_component;
@@ -42,8 +42,7 @@ DesignVerification VerifyDesign(const HopfDesign& d, const std::string& closed_l
   v.closed_loop = ComputeHopfNormalForm(*model, branch.At(best), parameter, options_hopf);
   v.mu_c_shift = v.closed_loop.mu_c - d.open_loop.mu_c;
   v.beta2_error = v.closed_loop.beta2 - d.target_beta2;
-  v.mu_c_unchanged =
-      std::abs(v.mu_c_shift) <= 1e-8 * std::max(1.0, std::abs(d.open_loop.mu_c));
+  v.mu_c_unchanged = std::abs(v.mu_c_shift) <= 1e-8 * std::max(1.0, std::abs(d.open_loop.mu_c));
   v.beta2_on_target = std::abs(v.beta2_error) <= 1e-6 * std::max(1.0, std::abs(d.target_beta2));
   return v;
 }

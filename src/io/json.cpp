@@ -101,38 +101,36 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
 }
 
 json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
-  return {
-      {"type", "HB"},
-      {"parameter", h.parameter_name},
-      {"mu_c", Number(h.mu_c)},
-      {"state", ByName(info.states, h.point.x)},
-      {"omega", Number(h.omega)},
-      {"period", Number(h.period())},
-      {"transversality", Number(h.transversality)},
-      {"frequency_rate", Number(h.frequency_rate)},
-      {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
-      {"normalise_component", info.states[h.normalise_component].name},
-      {"r", ByName(info.states, h.r)},
-      {"l", ByName(info.states, h.l)},
-      {"a", ByName(info.states, h.a)},
-      {"b", ByName(info.states, h.b)},
-      {"c1", Complex(h.c1)},
-      {"beta2", Number(h.beta2)},
-      {"l1_kuznetsov", Number(h.l1)},
-      {"mu2", Number(h.mu2)},
-      {"tau2", Number(h.tau2)},
-      {"supercritical", h.supercritical()},
-      {"orbit_side", h.side() > 0 ? "above" : "below"},
-      {"verdict", h.Verdict()},
-      {"conventions",
-       {{"r", "L0 r = i omega r, r_k = 1 for the normalising state"},
-        {"l", "l L0 = i omega l, l r = 1"},
-        {"beta2",
-         "2 Re{2 l Q0(r,a) + l Q0(conj r,b) + (3/4) l C0(r,r,conj r)}"},
-        {"l1_kuznetsov", "Re(c1)/omega with |q| = 1, <p,q> = 1"},
-        {"mu2", "mu - mu_c = mu2 eps^2, mu2 = -beta2/(2 alpha')"},
-        {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
-        {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
+  return {{"type", "HB"},
+          {"parameter", h.parameter_name},
+          {"mu_c", Number(h.mu_c)},
+          {"state", ByName(info.states, h.point.x)},
+          {"omega", Number(h.omega)},
+          {"period", Number(h.period())},
+          {"transversality", Number(h.transversality)},
+          {"frequency_rate", Number(h.frequency_rate)},
+          {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
+          {"normalise_component", info.states[h.normalise_component].name},
+          {"r", ByName(info.states, h.r)},
+          {"l", ByName(info.states, h.l)},
+          {"a", ByName(info.states, h.a)},
+          {"b", ByName(info.states, h.b)},
+          {"c1", Complex(h.c1)},
+          {"beta2", Number(h.beta2)},
+          {"l1_kuznetsov", Number(h.l1)},
+          {"mu2", Number(h.mu2)},
+          {"tau2", Number(h.tau2)},
+          {"supercritical", h.supercritical()},
+          {"orbit_side", h.side() > 0 ? "above" : "below"},
+          {"verdict", h.Verdict()},
+          {"conventions",
+           {{"r", "L0 r = i omega r, r_k = 1 for the normalising state"},
+            {"l", "l L0 = i omega l, l r = 1"},
+            {"beta2", "2 Re{2 l Q0(r,a) + l Q0(conj r,b) + (3/4) l C0(r,r,conj r)}"},
+            {"l1_kuznetsov", "Re(c1)/omega with |q| = 1, <p,q> = 1"},
+            {"mu2", "mu - mu_c = mu2 eps^2, mu2 = -beta2/(2 alpha')"},
+            {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
+            {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
 }
 
 json ToJson(const ModelInfo& info, const FoldNormalForm& f) {
@@ -190,11 +188,9 @@ std::string BranchToCsv(const ModelInfo& info, const Branch& branch) {
     const auto& p = branch.points[i];
     out += fmt::format("{},{},{:.17g}", i, ToString(p.type), p.parameter);
     for (int k = 0; k < n; ++k) out += fmt::format(",{:.17g}", p.x[k]);
-    out += fmt::format(",{:.17g},{},{}", p.x.norm(), p.unstable_count,
-                       ToString(p.stability));
+    out += fmt::format(",{:.17g},{},{}", p.x.norm(), p.unstable_count, ToString(p.stability));
     for (int k = 0; k < n; ++k)
-      out += fmt::format(",{:.17g},{:.17g}", p.eigenvalues[k].real(),
-                         p.eigenvalues[k].imag());
+      out += fmt::format(",{:.17g},{:.17g}", p.eigenvalues[k].real(), p.eigenvalues[k].imag());
     out += "\n";
   }
   return out;

@@ -14,8 +14,7 @@ std::string Angle(const Symbol& s, double value) {
   return "";
 }
 
-std::string ComplexVector(const std::vector<Symbol>& names,
-                          const Eigen::VectorXcd& v) {
+std::string ComplexVector(const std::vector<Symbol>& names, const Eigen::VectorXcd& v) {
   std::string out;
   for (int i = 0; i < v.size(); ++i)
     out += fmt::format("{}{} {}", i ? ", " : "", names[i].name, FormatComplex(v[i], 5));
@@ -32,7 +31,8 @@ std::string RealVector(const std::vector<Symbol>& names, const Eigen::VectorXd& 
 std::string EigenvalueList(const Eigen::VectorXcd& v) {
   std::string out;
   for (int i = 0; i < v.size(); ++i) {
-    if (v[i].imag() < 0 && i > 0 && std::abs(v[i] - std::conj(v[i - 1])) < 1e-12 * std::abs(v[i]) + 1e-300)
+    if (v[i].imag() < 0 && i > 0 &&
+        std::abs(v[i] - std::conj(v[i - 1])) < 1e-12 * std::abs(v[i]) + 1e-300)
       continue;  // shown with its conjugate as +-
     if (!out.empty()) out += ", ";
     if (v[i].imag() > 0) {
@@ -48,8 +48,8 @@ std::string EigenvalueList(const Eigen::VectorXcd& v) {
 
 std::string FormatComplex(std::complex<double> z, int digits) {
   if (z.imag() == 0.0) return fmt::format("{:.{}g}", z.real(), digits);
-  return fmt::format("{:.{}g}{}{:.{}g}i", z.real(), digits,
-                     z.imag() < 0 ? "-" : "+", std::abs(z.imag()), digits);
+  return fmt::format("{:.{}g}{}{:.{}g}i", z.real(), digits, z.imag() < 0 ? "-" : "+",
+                     std::abs(z.imag()), digits);
 }
 
 std::string FormatModel(const Model& model) {
@@ -58,12 +58,11 @@ std::string FormatModel(const Model& model) {
   if (!info.description.empty()) out += "  " + info.description + "\n";
   out += fmt::format("\nStates ({}):\n", info.state_count());
   for (const auto& s : info.states)
-    out += fmt::format("  {:<12} {:<10} initial {:<10g} {}\n", s.name, s.unit,
-                       s.value, s.description);
+    out +=
+        fmt::format("  {:<12} {:<10} initial {:<10g} {}\n", s.name, s.unit, s.value, s.description);
   out += fmt::format("\nParameters ({}):\n", info.parameter_count());
   for (const auto& s : info.parameters)
-    out += fmt::format("  {:<12} {:<12g} {:<10} {}\n", s.name, s.value, s.unit,
-                       s.description);
+    out += fmt::format("  {:<12} {:<12g} {:<10} {}\n", s.name, s.value, s.unit, s.description);
   if (!info.inputs.empty()) {
     out += fmt::format("\nInputs ({}):\n", info.input_count());
     for (const auto& s : info.inputs)
@@ -83,14 +82,13 @@ std::string FormatModel(const Model& model) {
 }
 
 std::string FormatEquilibrium(const ModelInfo& info, const EquilibriumResult& e) {
-  std::string out = fmt::format(
-      "Equilibrium: {} after {} Newton iterations, residual {:.3e}\n",
-      e.converged() ? "converged" : "NOT converged", e.iterations, e.residual);
+  std::string out =
+      fmt::format("Equilibrium: {} after {} Newton iterations, residual {:.3e}\n",
+                  e.converged() ? "converged" : "NOT converged", e.iterations, e.residual);
   if (!e.message.empty()) out += "  " + e.message + "\n";
   for (int i = 0; i < e.point.x.size(); ++i)
-    out += fmt::format("  {:<12} {:>16.10g} {}{}\n", info.states[i].name,
-                       e.point.x[i], info.states[i].unit,
-                       Angle(info.states[i], e.point.x[i]));
+    out += fmt::format("  {:<12} {:>16.10g} {}{}\n", info.states[i].name, e.point.x[i],
+                       info.states[i].unit, Angle(info.states[i], e.point.x[i]));
   out += "Eigenvalues:\n";
   for (int i = 0; i < e.spectrum.eigenvalues.size(); ++i)
     out += fmt::format("  {}\n", FormatComplex(e.spectrum.eigenvalues[i], 8));
@@ -103,9 +101,8 @@ std::string FormatEquilibrium(const ModelInfo& info, const EquilibriumResult& e)
 std::string FormatBranch(const ModelInfo& info, const Branch& branch, int every) {
   const int total = static_cast<int>(branch.points.size());
   if (every <= 0) every = std::max(1, total / 30);
-  std::string out = fmt::format(
-      "Equilibrium branch in {}: {} points; {}\n", branch.parameter_name, total,
-      branch.message);
+  std::string out = fmt::format("Equilibrium branch in {}: {} points; {}\n", branch.parameter_name,
+                                total, branch.message);
   out += fmt::format("  {:>5} {:<5} {:>14}", "index", "type", branch.parameter_name);
   const int n = info.state_count();
   const int shown_states = std::min(n, 6);
@@ -119,29 +116,27 @@ std::string FormatBranch(const ModelInfo& info, const Branch& branch, int every)
     out += fmt::format("  {:>5} {:<5} {:>14.10g}", i, ToString(p.type), p.parameter);
     for (int k = 0; k < shown_states; ++k) out += fmt::format(" {:>11.4g}", p.x[k]);
     out += fmt::format(" {:>8}  {}\n",
-                       p.stability == Stability::kStable ? "yes"
-                       : p.stability == Stability::kNeutral ? "neutral" : "no",
+                       p.stability == Stability::kStable    ? "yes"
+                       : p.stability == Stability::kNeutral ? "neutral"
+                                                            : "no",
                        FormatComplex(p.eigenvalues[0], 5));
   }
   return out;
 }
 
-std::string FormatHopf(const ModelInfo& info, const HopfNormalForm& h,
-                       const std::string& label) {
+std::string FormatHopf(const ModelInfo& info, const HopfNormalForm& h, const std::string& label) {
   const Symbol& par = info.parameters[h.parameter];
-  std::string out = fmt::format("Hopf point {}: {} = {:.12g}{}\n", label,
-                                h.parameter_name, h.mu_c, Angle(par, h.mu_c));
-  auto row = [&](const std::string& name, const std::string& value,
-                 const std::string& note = "") {
+  std::string out = fmt::format("Hopf point {}: {} = {:.12g}{}\n", label, h.parameter_name, h.mu_c,
+                                Angle(par, h.mu_c));
+  auto row = [&](const std::string& name, const std::string& value, const std::string& note = "") {
     out += fmt::format("  {:<26} {}{}\n", name, value, note.empty() ? "" : "   " + note);
   };
   row("equilibrium", RealVector(info.states, h.point.x));
   row("omega", fmt::format("{:.10g}", h.omega),
       fmt::format("(period 2 pi/omega = {:.8g})", h.period()));
-  row(fmt::format("d Re(lambda)/d {}", h.parameter_name),
-      fmt::format("{:.10g}", h.transversality), "transversality alpha'(mu_c)");
-  row(fmt::format("d Im(lambda)/d {}", h.parameter_name),
-      fmt::format("{:.10g}", h.frequency_rate));
+  row(fmt::format("d Re(lambda)/d {}", h.parameter_name), fmt::format("{:.10g}", h.transversality),
+      "transversality alpha'(mu_c)");
+  row(fmt::format("d Im(lambda)/d {}", h.parameter_name), fmt::format("{:.10g}", h.frequency_rate));
   row("noncritical eigenvalues", EigenvalueList(h.noncritical_eigenvalues));
   row(fmt::format("r (r_{} = 1)", info.states[h.normalise_component].name),
       ComplexVector(info.states, h.r));
@@ -168,25 +163,26 @@ std::string FormatHopf(const ModelInfo& info, const HopfNormalForm& h,
   return out;
 }
 
-std::string FormatFold(const ModelInfo& info, const FoldNormalForm& f,
-                       const std::string& label) {
+std::string FormatFold(const ModelInfo& info, const FoldNormalForm& f, const std::string& label) {
   std::string out = fmt::format("Fold {}: {} = {:.12g}\n", label, f.parameter_name, f.mu_c);
   out += fmt::format("  {:<26} {}\n", "equilibrium", RealVector(info.states, f.point.x));
-  out += fmt::format("  {:<26} {}\n", fmt::format("r (r_{} = 1)", info.states[f.vectors.normalise_component].name),
+  out += fmt::format("  {:<26} {}\n",
+                     fmt::format("r (r_{} = 1)", info.states[f.vectors.normalise_component].name),
                      RealVector(info.states, f.vectors.r));
   out += fmt::format("  {:<26} {:.10g}\n", "l Q0(r,r)", f.l_q0_rr);
   out += fmt::format("  {:<26} {:.10g}\n", "l f_mu", f.l_f_mu);
-  out += fmt::format("  {:<26} {:.10g}   {} - mu_c = curvature eps^2\n", "curvature",
-                     f.curvature(), f.parameter_name);
+  out += fmt::format("  {:<26} {:.10g}   {} - mu_c = curvature eps^2\n", "curvature", f.curvature(),
+                     f.parameter_name);
   return out;
 }
 
 std::string FormatBranchPoint(const ModelInfo& info, const BranchPointNormalForm& b,
                               const std::string& label) {
-  std::string out = fmt::format("Branch point {}: {} = {:.12g} ({})\n", label,
-                                b.parameter_name, b.mu_c, ToString(b.kind));
+  std::string out = fmt::format("Branch point {}: {} = {:.12g} ({})\n", label, b.parameter_name,
+                                b.mu_c, ToString(b.kind));
   out += fmt::format("  {:<26} {}\n", "equilibrium", RealVector(info.states, b.point.x));
-  out += fmt::format("  {:<26} {}\n", fmt::format("r (r_{} = 1)", info.states[b.vectors.normalise_component].name),
+  out += fmt::format("  {:<26} {}\n",
+                     fmt::format("r (r_{} = 1)", info.states[b.vectors.normalise_component].name),
                      RealVector(info.states, b.vectors.r));
   out += fmt::format("  {:<26} {:.10g}\n", "alpha'(mu_c)", b.transversality);
   out += fmt::format("  {:<26} {:.10g}   mu1 = {:.10g}\n", "beta1 = l Q0(r,r)", b.beta1, b.mu1);
@@ -195,19 +191,19 @@ std::string FormatBranchPoint(const ModelInfo& info, const BranchPointNormalForm
   return out;
 }
 
-std::string FormatSensitivity(const HopfNormalForm& h,
-                              const std::vector<HopfSensitivity>& rows) {
+std::string FormatSensitivity(const HopfNormalForm& h, const std::vector<HopfSensitivity>& rows) {
   std::string out = fmt::format(
       "Sensitivity of the Hopf point at {} = {:.8g} (beta2 = {:.6g}) to each "
       "parameter:\n",
       h.parameter_name, h.mu_c, h.beta2);
-  out += fmt::format("  {:<12} {:>12} {:>14} {:>14} {:>14}\n", "parameter", "value",
-                     "d mu_c/dp", "d beta2/dp", "d2 beta2/dp2");
+  out += fmt::format("  {:<12} {:>12} {:>14} {:>14} {:>14}\n", "parameter", "value", "d mu_c/dp",
+                     "d beta2/dp", "d2 beta2/dp2");
   for (const auto& r : rows)
-    out += fmt::format("  {:<12} {:>12.6g} {:>14.6g} {:>14.6g} {:>14.3g}\n",
-                       r.parameter, r.value, r.dmu_c, r.dbeta2, r.d2beta2);
-  out += "  (d mu_c/dp exact; d beta2/dp from Richardson central differences "
-         "of the exact beta2)\n";
+    out += fmt::format("  {:<12} {:>12.6g} {:>14.6g} {:>14.6g} {:>14.3g}\n", r.parameter, r.value,
+                       r.dmu_c, r.dbeta2, r.d2beta2);
+  out +=
+      "  (d mu_c/dp exact; d beta2/dp from Richardson central differences "
+      "of the exact beta2)\n";
   return out;
 }
 

@@ -7,9 +7,12 @@ namespace bifctl {
 
 std::string ToString(Stability s) {
   switch (s) {
-    case Stability::kStable: return "stable";
-    case Stability::kUnstable: return "unstable";
-    case Stability::kNeutral: return "neutral";
+    case Stability::kStable:
+      return "stable";
+    case Stability::kUnstable:
+      return "unstable";
+    case Stability::kNeutral:
+      return "neutral";
   }
   return "";
 }
@@ -22,8 +25,7 @@ Spectrum ComputeSpectrum(const Eigen::MatrixXd& jacobian, bool with_vectors,
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    if (values[a].real() != values[b].real())
-      return values[a].real() > values[b].real();
+    if (values[a].real() != values[b].real()) return values[a].real() > values[b].real();
     return values[a].imag() > values[b].imag();
   });
   Spectrum s;
@@ -36,8 +38,7 @@ Spectrum ComputeSpectrum(const Eigen::MatrixXd& jacobian, bool with_vectors,
     // Rows of V^-1 are the left eigenvectors with l_k r_k = 1.
     s.left = s.right.partialPivLu().inverse();
   }
-  const double scale =
-      std::max(1.0, jacobian.cwiseAbs().rowwise().sum().maxCoeff());
+  const double scale = std::max(1.0, jacobian.cwiseAbs().rowwise().sum().maxCoeff());
   const double tol = zero_tolerance * scale;
   for (int k = 0; k < n; ++k) {
     const double re = s.eigenvalues[k].real();

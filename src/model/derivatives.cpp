@@ -62,8 +62,7 @@ Eigen::VectorXcd TopCoefficient(const Model& model, const OperatingPoint& at,
 OperatingPoint OperatingPoint::Defaults(const Model& model) {
   const ModelInfo& info = model.info();
   OperatingPoint at;
-  const auto x = info.DefaultStates(), p = info.DefaultParameters(),
-             u = info.DefaultInputs();
+  const auto x = info.DefaultStates(), p = info.DefaultParameters(), u = info.DefaultInputs();
   at.x = Eigen::Map<const Eigen::VectorXd>(x.data(), x.size());
   at.p = Eigen::Map<const Eigen::VectorXd>(p.data(), p.size());
   at.u = Eigen::Map<const Eigen::VectorXd>(u.data(), u.size());
@@ -90,8 +89,7 @@ Eigen::VectorXd Rhs(const Model& model, const OperatingPoint& at) {
   return f;
 }
 
-Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at,
-                                 int parameter) {
+Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, int parameter) {
   const int n = static_cast<int>(at.x.size());
   const int np = static_cast<int>(at.p.size()), nu = static_cast<int>(at.u.size());
   std::vector<Dual> x(n), p(np), u(nu), f(n);
@@ -114,8 +112,7 @@ Eigen::MatrixXd StateJacobian(const Model& model, const OperatingPoint& at) {
   return ExtendedJacobian(model, at, -1);
 }
 
-Eigen::VectorXd ParameterDerivative(const Model& model,
-                                    const OperatingPoint& at, int parameter) {
+Eigen::VectorXd ParameterDerivative(const Model& model, const OperatingPoint& at, int parameter) {
   const Direction d = Direction::Parameter(static_cast<int>(at.p.size()), parameter);
   const auto f = EvaluateJets<Dual, 1>(model, at, {&d});
   Eigen::VectorXd out(f.size());
@@ -134,36 +131,30 @@ Eigen::MatrixXd InputJacobian(const Model& model, const OperatingPoint& at) {
   return G;
 }
 
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1) {
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1) {
   return TopCoefficient<1>(model, at, {&d1});
 }
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1, const Direction& d2) {
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2) {
   return TopCoefficient<2>(model, at, {&d1, &d2});
 }
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1, const Direction& d2,
-                            const Direction& d3) {
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3) {
   return TopCoefficient<3>(model, at, {&d1, &d2, &d3});
 }
 
-Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at,
-                    const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,
+                    const Eigen::VectorXcd& b) {
   return 0.5 * Derivative(model, at, Direction::State(a), Direction::State(b));
 }
 
-Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at,
-                    const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
-                    const Eigen::VectorXcd& c) {
-  return Derivative(model, at, Direction::State(a), Direction::State(b),
-                    Direction::State(c)) /
-         6.0;
+Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,
+                    const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
+  return Derivative(model, at, Direction::State(a), Direction::State(b), Direction::State(c)) / 6.0;
 }
 
 Eigen::MatrixXd JacobianDerivative(const Model& model, const OperatingPoint& at,
-                                   const Eigen::VectorXd& tx,
-                                   const Eigen::VectorXd& tp) {
+                                   const Eigen::VectorXd& tx, const Eigen::VectorXd& tp) {
   const int n = static_cast<int>(at.x.size());
   const int np = static_cast<int>(at.p.size()), nu = static_cast<int>(at.u.size());
   std::vector<Jet2> x(n), p(np), u(nu), f(n);
@@ -186,8 +177,7 @@ Eigen::MatrixXd JacobianDerivative(const Model& model, const OperatingPoint& at,
   return D;
 }
 
-void RequireFinite(const Model& model, const OperatingPoint& at,
-                   const std::string& context) {
+void RequireFinite(const Model& model, const OperatingPoint& at, const std::string& context) {
   const Eigen::VectorXd f = Rhs(model, at);
   const ModelInfo& info = Info(model);
   for (int i = 0; i < f.size(); ++i) {
@@ -195,12 +185,11 @@ void RequireFinite(const Model& model, const OperatingPoint& at,
     std::string point;
     for (int k = 0; k < at.x.size(); ++k)
       point += fmt::format("{}{}={}", k ? ", " : "", info.states[k].name, at.x[k]);
-    throw InputError(fmt::format(
-        "the equation for '{}' evaluates to {} {} ({}); check the parameter "
-        "values and the starting point",
-        info.states[i].name,
-        std::isnan(f[i]) ? "NaN" : (f[i] > 0 ? "+Inf" : "-Inf"), context,
-        point));
+    throw InputError(
+        fmt::format("the equation for '{}' evaluates to {} {} ({}); check the parameter "
+                    "values and the starting point",
+                    info.states[i].name, std::isnan(f[i]) ? "NaN" : (f[i] > 0 ? "+Inf" : "-Inf"),
+                    context, point));
   }
 }
 

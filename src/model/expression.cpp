@@ -15,18 +15,13 @@ struct FunctionEntry {
   int arity;
 };
 constexpr FunctionEntry kFunctions[] = {
-    {"sin", 1},   {"cos", 1},  {"tan", 1},  {"asin", 1},  {"acos", 1},
-    {"atan", 1},  {"sinh", 1}, {"cosh", 1}, {"tanh", 1},  {"exp", 1},
-    {"log", 1},   {"sqrt", 1}, {"abs", 1},  {"atan2", 2}, {"min", 2},
-    {"max", 2},
+    {"sin", 1},  {"cos", 1},   {"tan", 1},  {"asin", 1}, {"acos", 1}, {"atan", 1},
+    {"sinh", 1}, {"cosh", 1},  {"tanh", 1}, {"exp", 1},  {"log", 1},  {"sqrt", 1},
+    {"abs", 1},  {"atan2", 2}, {"min", 2},  {"max", 2},
 };
 
-bool IsIdentStart(char c) {
-  return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
-}
-bool IsIdentChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-}
+bool IsIdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool IsIdentChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 
 class Parser {
  public:
@@ -48,9 +43,7 @@ class Parser {
 
  private:
   void SkipSpace() {
-    while (pos_ < text_.size() &&
-           std::isspace(static_cast<unsigned char>(text_[pos_])))
-      ++pos_;
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
   }
   bool Accept(char c) {
     SkipSpace();
@@ -64,8 +57,7 @@ class Parser {
     SkipSpace();
     return pos_ < text_.size() &&
            (text_[pos_] == '^' ||
-            (text_[pos_] == '*' && pos_ + 1 < text_.size() &&
-             text_[pos_ + 1] == '*'));
+            (text_[pos_] == '*' && pos_ + 1 < text_.size() && text_[pos_ + 1] == '*'));
   }
 
   std::unique_ptr<Expression> Binary(char op, std::unique_ptr<Expression> lhs,
@@ -142,8 +134,7 @@ class Parser {
       ++pos_;
       auto inner = ParseAdditive();
       if (!Accept(')')) {
-        throw ExpressionError(static_cast<int>(start), 1,
-                              "'(' is never closed");
+        throw ExpressionError(static_cast<int>(start), 1, "'(' is never closed");
       }
       inner->offset = static_cast<int>(start);
       inner->length = static_cast<int>(pos_ - start);
@@ -171,8 +162,7 @@ class Parser {
             e->args.push_back(ParseAdditive());
           } while (Accept(','));
           if (!Accept(')')) {
-            throw ExpressionError(static_cast<int>(start),
-                                  static_cast<int>(pos_ - start),
+            throw ExpressionError(static_cast<int>(start), static_cast<int>(pos_ - start),
                                   fmt::format("call of '{}' is not closed "
                                               "with ')'",
                                               e->name));
@@ -180,11 +170,9 @@ class Parser {
         }
         e->length = static_cast<int>(pos_ - start);
         if (static_cast<int>(e->args.size()) != arity) {
-          throw ExpressionError(
-              e->offset, e->length,
-              fmt::format("function '{}' takes {} argument{}, given {}",
-                          e->name, arity, arity == 1 ? "" : "s",
-                          e->args.size()));
+          throw ExpressionError(e->offset, e->length,
+                                fmt::format("function '{}' takes {} argument{}, given {}", e->name,
+                                            arity, arity == 1 ? "" : "s", e->args.size()));
         }
         return e;
       }
@@ -218,20 +206,17 @@ class Parser {
     pos_ += used;
     // C suffixes (f, F, l, L, u, U) change nothing here.
     while (pos_ < text_.size() &&
-           std::string_view("fFlLuU").find(text_[pos_]) !=
-               std::string_view::npos)
+           std::string_view("fFlLuU").find(text_[pos_]) != std::string_view::npos)
       ++pos_;
     if (pos_ < text_.size() && IsIdentChar(text_[pos_])) {
       size_t stop = pos_;
       while (stop < text_.size() && IsIdentChar(text_[stop])) ++stop;
       throw ExpressionError(
           static_cast<int>(start), static_cast<int>(stop - start),
-          fmt::format("malformed number '{}'",
-                      text_.substr(start, stop - start)));
+          fmt::format("malformed number '{}'", text_.substr(start, stop - start)));
     }
     if (errno == ERANGE && std::abs(value) > 1.0) {
-      throw ExpressionError(static_cast<int>(start),
-                            static_cast<int>(pos_ - start),
+      throw ExpressionError(static_cast<int>(start), static_cast<int>(pos_ - start),
                             "number out of range of double precision");
     }
     auto e = std::make_unique<Expression>();
@@ -259,12 +244,9 @@ int Precedence(const Expression& e) {
 
 }  // namespace
 
-std::unique_ptr<Expression> ParseExpression(std::string_view text) {
-  return Parser(text).Parse();
-}
+std::unique_ptr<Expression> ParseExpression(std::string_view text) { return Parser(text).Parse(); }
 
-void CollectSymbols(const Expression& e,
-                    std::vector<const Expression*>* symbols) {
+void CollectSymbols(const Expression& e, std::vector<const Expression*>* symbols) {
   if (e.kind == Expression::Kind::kSymbol) symbols->push_back(&e);
   for (const auto& a : e.args) CollectSymbols(*a, symbols);
 }
@@ -276,9 +258,7 @@ int FunctionArity(std::string_view name) {
   return -1;
 }
 
-bool IsReservedName(std::string_view name) {
-  return name == "pi" || FunctionArity(name) >= 0;
-}
+bool IsReservedName(std::string_view name) { return name == "pi" || FunctionArity(name) >= 0; }
 
 bool IsIdentifier(std::string_view name) {
   if (name.empty() || !IsIdentStart(name[0])) return false;
@@ -307,8 +287,7 @@ std::string ToString(const Expression& e) {
       // right operand; ^ needs them on an equal-precedence left operand.
       const int lp = Precedence(*e.args[0]), rp = Precedence(*e.args[1]);
       if (lp < p || (e.op == '^' && lp == p)) lhs = "(" + lhs + ")";
-      if (rp < p || (e.op != '^' && rp == p && e.op != '+' && e.op != '*'))
-        rhs = "(" + rhs + ")";
+      if (rp < p || (e.op != '^' && rp == p && e.op != '+' && e.op != '*')) rhs = "(" + rhs + ")";
       const bool spaced = e.op == '+' || e.op == '-';
       return spaced ? fmt::format("{} {} {}", lhs, e.op, rhs)
                     : fmt::format("{}{}{}", lhs, e.op, rhs);

@@ -10,10 +10,18 @@ std::string TomlString(const std::string& text) {
   std::string out = "\"";
   for (char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           out += fmt::format("\\u{:04x}", c);
@@ -49,8 +57,7 @@ std::string WriteModelToml(const ModelSource& source, const std::string& comment
   }
   out += "[model]\n";
   out += "name = " + TomlString(info.name) + "\n";
-  if (!info.description.empty())
-    out += "description = " + TomlString(info.description) + "\n";
+  if (!info.description.empty()) out += "description = " + TomlString(info.description) + "\n";
   out += "\n[states]\n";
   for (const auto& s : info.states) out += Entry(s, "initial", true);
   if (!info.parameters.empty()) {

@@ -12,21 +12,18 @@ namespace {
 
 OpCode FunctionOp(const std::string& name) {
   static const std::unordered_map<std::string, OpCode> table = {
-      {"sin", OpCode::kSin},     {"cos", OpCode::kCos},
-      {"tan", OpCode::kTan},     {"asin", OpCode::kAsin},
-      {"acos", OpCode::kAcos},   {"atan", OpCode::kAtan},
-      {"sinh", OpCode::kSinh},   {"cosh", OpCode::kCosh},
-      {"tanh", OpCode::kTanh},   {"exp", OpCode::kExp},
-      {"log", OpCode::kLog},     {"sqrt", OpCode::kSqrt},
-      {"abs", OpCode::kAbs},     {"atan2", OpCode::kAtan2},
-      {"min", OpCode::kMin},     {"max", OpCode::kMax},
+      {"sin", OpCode::kSin},   {"cos", OpCode::kCos},     {"tan", OpCode::kTan},
+      {"asin", OpCode::kAsin}, {"acos", OpCode::kAcos},   {"atan", OpCode::kAtan},
+      {"sinh", OpCode::kSinh}, {"cosh", OpCode::kCosh},   {"tanh", OpCode::kTanh},
+      {"exp", OpCode::kExp},   {"log", OpCode::kLog},     {"sqrt", OpCode::kSqrt},
+      {"abs", OpCode::kAbs},   {"atan2", OpCode::kAtan2}, {"min", OpCode::kMin},
+      {"max", OpCode::kMax},
   };
   return table.at(name);
 }
 
 bool IsCommutative(OpCode op) {
-  return op == OpCode::kAdd || op == OpCode::kMul || op == OpCode::kMin ||
-         op == OpCode::kMax;
+  return op == OpCode::kAdd || op == OpCode::kMul || op == OpCode::kMin || op == OpCode::kMax;
 }
 
 std::atomic<uint64_t> next_tape_id{1};
@@ -37,8 +34,7 @@ size_t TapeBuilder::KeyHash::operator()(const Key& k) const {
   size_t h = static_cast<size_t>(k.op);
   for (uint64_t v : {static_cast<uint64_t>(static_cast<uint32_t>(k.a)),
                      static_cast<uint64_t>(static_cast<uint32_t>(k.b)),
-                     static_cast<uint64_t>(static_cast<uint32_t>(k.integer)),
-                     k.value_bits}) {
+                     static_cast<uint64_t>(static_cast<uint32_t>(k.integer)), k.value_bits}) {
     h ^= std::hash<uint64_t>()(v) + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
   }
   return h;
@@ -50,9 +46,8 @@ int32_t TapeBuilder::Emit(const Instruction& raw) {
   // Fold operations on constants, with the same arithmetic as evaluation.
   if (in.op > OpCode::kInput && IsConst(in.a) && (in.b < 0 || IsConst(in.b))) {
     Tape scratch;
-    scratch.code_ = {
-        Instruction{OpCode::kConst, -1, -1, 0, ConstValue(in.a)},
-        Instruction{OpCode::kConst, -1, -1, 0, in.b >= 0 ? ConstValue(in.b) : 0}};
+    scratch.code_ = {Instruction{OpCode::kConst, -1, -1, 0, ConstValue(in.a)},
+                     Instruction{OpCode::kConst, -1, -1, 0, in.b >= 0 ? ConstValue(in.b) : 0}};
     Instruction probe = in;
     probe.a = 0;
     probe.b = in.b >= 0 ? 1 : -1;
@@ -70,18 +65,15 @@ int32_t TapeBuilder::Emit(const Instruction& raw) {
   memo_.emplace(key, slot);
   const bool varying =
       in.op == OpCode::kState || in.op == OpCode::kInput ||
-      (in.op > OpCode::kInput &&
-       (varying_[in.a] || (in.b >= 0 && varying_[in.b])));
+      (in.op > OpCode::kInput && (varying_[in.a] || (in.b >= 0 && varying_[in.b])));
   varying_.push_back(varying);
   return slot;
 }
 
-int32_t TapeBuilder::CompileProduct(const Expression& e,
-                                    const SymbolResolver& resolve) {
+int32_t TapeBuilder::CompileProduct(const Expression& e, const SymbolResolver& resolve) {
   // Flatten the chain of * and / into numerator and denominator factors.
   std::vector<std::pair<const Expression*, bool>> factors;  // (factor, divide)
-  std::function<void(const Expression&, bool)> collect = [&](const Expression& x,
-                                                             bool divide) {
+  std::function<void(const Expression&, bool)> collect = [&](const Expression& x, bool divide) {
     if (x.kind == Expression::Kind::kBinary && (x.op == '*' || x.op == '/')) {
       collect(*x.args[0], divide);
       collect(*x.args[1], x.op == '/' ? !divide : divide);
@@ -99,8 +91,7 @@ int32_t TapeBuilder::CompileProduct(const Expression& e,
   auto product = [&](const std::vector<int32_t>& slots) -> int32_t {
     if (slots.empty()) return -1;
     int32_t acc = slots[0];
-    for (size_t i = 1; i < slots.size(); ++i)
-      acc = Emit({OpCode::kMul, acc, slots[i]});
+    for (size_t i = 1; i < slots.size(); ++i) acc = Emit({OpCode::kMul, acc, slots[i]});
     return acc;
   };
   auto quotient = [&](int32_t num, int32_t den) -> int32_t {
@@ -116,8 +107,7 @@ int32_t TapeBuilder::CompileProduct(const Expression& e,
   return quotient(result, varying_den);
 }
 
-int32_t TapeBuilder::Compile(const Expression& e,
-                             const SymbolResolver& resolve) {
+int32_t TapeBuilder::Compile(const Expression& e, const SymbolResolver& resolve) {
   using Kind = Expression::Kind;
   switch (e.kind) {
     case Kind::kNumber:
@@ -150,8 +140,7 @@ int32_t TapeBuilder::Compile(const Expression& e,
         if (exponent.kind == Kind::kNumber) {
           k = exponent.number;
           constant = true;
-        } else if (exponent.kind == Kind::kUnary &&
-                   exponent.args[0]->kind == Kind::kNumber) {
+        } else if (exponent.kind == Kind::kUnary && exponent.args[0]->kind == Kind::kNumber) {
           k = -exponent.args[0]->number;
           constant = true;
         }
@@ -165,8 +154,10 @@ int32_t TapeBuilder::Compile(const Expression& e,
       }
       const int32_t b = Compile(*e.args[1], resolve);
       switch (e.op) {
-        case '+': return Emit({OpCode::kAdd, a, b});
-        case '-': return Emit({OpCode::kSub, a, b});
+        case '+':
+          return Emit({OpCode::kAdd, a, b});
+        case '-':
+          return Emit({OpCode::kSub, a, b});
       }
       break;
     }
@@ -227,8 +218,8 @@ Tape TapeBuilder::Finish() {
   return std::move(tape_);
 }
 
-void Tape::RunCached(const double* x, const double* p, const double* u,
-                     int parameter_count, double* results) const {
+void Tape::RunCached(const double* x, const double* p, const double* u, int parameter_count,
+                     double* results) const {
   struct Cache {
     uint64_t id = 0;
     std::vector<double> parameters;

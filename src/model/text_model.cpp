@@ -1,13 +1,13 @@
 #include "bifctl/model/text_model.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
@@ -25,8 +25,7 @@ int Distance(const std::string& a, const std::string& b) {
     row[0] = static_cast<int>(i);
     for (size_t j = 1; j <= b.size(); ++j) {
       const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1,
-                         diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
       diagonal = up;
     }
   }
@@ -36,8 +35,7 @@ int Distance(const std::string& a, const std::string& b) {
 // Reads one model file; every error names file, line, column.
 class Loader {
  public:
-  Loader(std::string text, std::string file)
-      : text_(std::move(text)), file_(std::move(file)) {
+  Loader(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {
     std::istringstream in(text_);
     for (std::string line; std::getline(in, line);) lines_.push_back(line);
   }
@@ -48,21 +46,18 @@ class Loader {
   SourceLocation At(const toml::source_position& pos) const {
     return {file_, static_cast<int>(pos.line), static_cast<int>(pos.column)};
   }
-  SourceLocation At(const toml::node& node) const {
-    return At(node.source().begin);
-  }
+  SourceLocation At(const toml::node& node) const { return At(node.source().begin); }
   // The source line with a caret under the column.
   std::string Excerpt(const SourceLocation& where, int length = 1) const {
-    if (where.line <= 0 || where.line > static_cast<int>(lines_.size()))
-      return "";
+    if (where.line <= 0 || where.line > static_cast<int>(lines_.size())) return "";
     const std::string& line = lines_[where.line - 1];
     std::string caret(std::max(where.column - 1, 0), ' ');
     caret += '^';
     if (length > 1) caret += std::string(length - 1, '~');
     return line + "\n    " + caret;
   }
-  [[noreturn]] void Fail(const SourceLocation& where,
-                         const std::string& message, int length = 1) const {
+  [[noreturn]] void Fail(const SourceLocation& where, const std::string& message,
+                         int length = 1) const {
     throw InputError(where, message, Excerpt(where, length));
   }
 
@@ -70,8 +65,7 @@ class Loader {
   SourceLocation InString(const toml::node& node, int offset) const;
 
   // Entries of a table in file order (toml++ tables are sorted by key).
-  std::vector<std::pair<std::string, const toml::node*>> Ordered(
-      const toml::table& table) {
+  std::vector<std::pair<std::string, const toml::node*>> Ordered(const toml::table& table) {
     std::vector<std::pair<std::string, const toml::node*>> entries;
     for (const auto& [key, node] : table) {
       entries.emplace_back(std::string(key.str()), &node);
@@ -91,33 +85,30 @@ class Loader {
     return node->as_table();
   }
 
-  void CheckName(const std::string& name, const toml::node& value,
-                 const char* kind) {
+  void CheckName(const std::string& name, const toml::node& value, const char* kind) {
     const SourceLocation where = KeyOf(value);
     if (!IsIdentifier(name)) {
       Fail(where, fmt::format("{} name '{}' is not an identifier (letters, "
-                                 "digits, '_', starting with a letter)",
-                                 kind, name));
+                              "digits, '_', starting with a letter)",
+                              kind, name));
     }
     if (IsReservedName(name)) {
       Fail(where, fmt::format("{} name '{}' is reserved (a function or "
-                                 "constant of the expression language)",
-                                 kind, name));
+                              "constant of the expression language)",
+                              kind, name));
     }
     if (auto it = kinds_.find(name); it != kinds_.end()) {
-      Fail(where, fmt::format("duplicate name '{}': already a {} (line {})",
-                                 name, it->second.first, it->second.second));
+      Fail(where, fmt::format("duplicate name '{}': already a {} (line {})", name, it->second.first,
+                              it->second.second));
     }
     kinds_[name] = {kind, where.line};
   }
 
   // A symbol entry: a bare value or an inline table of known fields.
-  Symbol ReadSymbol(const std::string& name, const toml::node& node,
-                    const char* kind, const char* value_key,
-                    bool value_required);
+  Symbol ReadSymbol(const std::string& name, const toml::node& node, const char* kind,
+                    const char* value_key, bool value_required);
   double ReadNumber(const toml::node& node, const std::string& what) const;
-  std::unique_ptr<Expression> ReadExpression(const toml::node& node,
-                                             const std::string& what,
+  std::unique_ptr<Expression> ReadExpression(const toml::node& node, const std::string& what,
                                              std::string* text);
 
   std::string text_;
@@ -134,15 +125,13 @@ class Loader {
 
 SourceLocation Loader::InString(const toml::node& node, int offset) const {
   SourceLocation where = At(node);
-  if (where.line <= 0 || where.line > static_cast<int>(lines_.size()))
-    return where;
+  if (where.line <= 0 || where.line > static_cast<int>(lines_.size())) return where;
   // Skip the opening quotes (and the newline right after a """ opener).
   int line = where.line - 1;
   size_t col = static_cast<size_t>(where.column - 1);
   const std::string& first = lines_[line];
   size_t quotes = 1;
-  if (first.compare(col, 3, "\"\"\"") == 0 || first.compare(col, 3, "'''") == 0)
-    quotes = 3;
+  if (first.compare(col, 3, "\"\"\"") == 0 || first.compare(col, 3, "'''") == 0) quotes = 3;
   col += quotes;
   if (quotes == 3 && col >= first.size()) {
     ++line;
@@ -159,8 +148,7 @@ SourceLocation Loader::InString(const toml::node& node, int offset) const {
   return {file_, line + 1, static_cast<int>(col) + 1};
 }
 
-double Loader::ReadNumber(const toml::node& node,
-                          const std::string& what) const {
+double Loader::ReadNumber(const toml::node& node, const std::string& what) const {
   if (auto v = node.value<double>()) return *v;
   if (auto s = node.value<std::string>()) {
     if (auto v = ParseValue(*s)) return *v;
@@ -169,13 +157,11 @@ double Loader::ReadNumber(const toml::node& node,
                                what, *s));
   }
   Fail(At(node), fmt::format("{}: expected a number, got a {}", what,
-                             toml::impl::node_type_friendly_names
-                                 [static_cast<int>(node.type())]));
+                             toml::impl::node_type_friendly_names[static_cast<int>(node.type())]));
 }
 
-Symbol Loader::ReadSymbol(const std::string& name, const toml::node& node,
-                          const char* kind, const char* value_key,
-                          bool value_required) {
+Symbol Loader::ReadSymbol(const std::string& name, const toml::node& node, const char* kind,
+                          const char* value_key, bool value_required) {
   CheckName(name, node, kind);
   Symbol symbol;
   symbol.name = name;
@@ -206,8 +192,7 @@ Symbol Loader::ReadSymbol(const std::string& name, const toml::node& node,
   return symbol;
 }
 
-std::unique_ptr<Expression> Loader::ReadExpression(const toml::node& node,
-                                                   const std::string& what,
+std::unique_ptr<Expression> Loader::ReadExpression(const toml::node& node, const std::string& what,
                                                    std::string* text) {
   if (auto v = node.value<double>()) {
     *text = fmt::format("{}", *v);
@@ -219,13 +204,11 @@ std::unique_ptr<Expression> Loader::ReadExpression(const toml::node& node,
   try {
     return ParseExpression(*text);
   } catch (const ExpressionError& e) {
-    Fail(InString(node, e.offset), fmt::format("{}: {}", what, e.what()),
-         std::max(e.length, 1));
+    Fail(InString(node, e.offset), fmt::format("{}: {}", what, e.what()), std::max(e.length, 1));
   }
 }
 
-void Loader::Load(ModelSource* source, Tape* equation_tape,
-                  Tape* output_tape) {
+void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   ModelInfo* info = &source->info;
   toml::table root;
   try {
@@ -234,8 +217,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
     Fail(At(e.source().begin), std::string(e.description()));
   }
   static const std::set<std::string> kSections = {
-      "model", "states", "parameters", "inputs", "definitions", "equations",
-      "outputs"};
+      "model", "states", "parameters", "inputs", "definitions", "equations", "outputs"};
   for (const auto& [key, node] : Ordered(root)) {
     if (!kSections.count(key)) {
       Fail(KeyOf(*node),
@@ -252,8 +234,8 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
       auto s = node->value<std::string>();
       if ((key != "name" && key != "description")) {
         Fail(KeyOf(*node), fmt::format("[model]: unknown field '{}' (known: name, "
-                                    "description)",
-                                    key));
+                                       "description)",
+                                       key));
       }
       if (!s) Fail(At(*node), fmt::format("[model] {} must be a string", key));
       (key == "name" ? info->name : info->description) = *s;
@@ -266,15 +248,15 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
 
   const toml::table* states = Section(root, "states");
   if (!states || states->empty()) {
-    Fail({file_, 1, 1}, "the model has no [states] section (at least one "
-                        "state is required)");
+    Fail({file_, 1, 1},
+         "the model has no [states] section (at least one "
+         "state is required)");
   }
   for (const auto& [name, node] : Ordered(*states))
     info->states.push_back(ReadSymbol(name, *node, "state", "initial", false));
   if (const toml::table* t = Section(root, "parameters")) {
     for (const auto& [name, node] : Ordered(*t))
-      info->parameters.push_back(
-          ReadSymbol(name, *node, "parameter", "value", true));
+      info->parameters.push_back(ReadSymbol(name, *node, "parameter", "value", true));
   }
   if (const toml::table* t = Section(root, "inputs")) {
     for (const auto& [name, node] : Ordered(*t))
@@ -309,9 +291,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
 
   // Resolves a symbol in the expression held by `node`; compiles
   // definitions on first use (depth first, so cycles are found).
-  std::function<SymbolRef(const Expression&, const toml::node&,
-                          const std::string&)>
-      resolve;
+  std::function<SymbolRef(const Expression&, const toml::node&, const std::string&)> resolve;
   std::function<int32_t(size_t)> compile_definition = [&](size_t i) {
     Definition& d = definitions[i];
     if (state_of_definition[i] == 2) return definition_slot[d.name];
@@ -326,8 +306,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
     state_of_definition[i] = 1;
     chain.push_back(d.name);
     const int32_t slot = builder.Compile(
-        *d.expression,
-        [&](const Expression& s) { return resolve(s, *d.node, d.text); });
+        *d.expression, [&](const Expression& s) { return resolve(s, *d.node, d.text); });
     chain.pop_back();
     state_of_definition[i] = 2;
     definition_slot[d.name] = slot;
@@ -337,8 +316,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
                 const std::string& text) -> SymbolRef {
     const std::string& name = symbol.name;
     if (auto i = info->FindState(name)) return {SymbolRef::Kind::kState, *i};
-    if (auto i = info->FindParameter(name))
-      return {SymbolRef::Kind::kParameter, *i};
+    if (auto i = info->FindParameter(name)) return {SymbolRef::Kind::kParameter, *i};
     if (auto i = info->FindInput(name)) return {SymbolRef::Kind::kInput, *i};
     if (auto it = definition_index.find(name); it != definition_index.end())
       return {SymbolRef::Kind::kSlot, compile_definition(it->second)};
@@ -353,10 +331,9 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
     }
     (void)text;
     Fail(InString(node, symbol.offset),
-         fmt::format("unknown symbol '{}'{}", name,
-                     suggestion.empty()
-                         ? std::string()
-                         : fmt::format(" (did you mean '{}'?)", suggestion)),
+         fmt::format(
+             "unknown symbol '{}'{}", name,
+             suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", suggestion)),
          static_cast<int>(name.size()));
   };
   for (size_t i = 0; i < definitions.size(); ++i) compile_definition(i);
@@ -369,14 +346,13 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
     for (const auto& [name, node] : Ordered(*equations)) {
       auto index = info->FindState(name);
       if (!index) {
-        Fail(KeyOf(*node),
-             fmt::format("equation for '{}', which is not a state", name),
+        Fail(KeyOf(*node), fmt::format("equation for '{}', which is not a state", name),
              static_cast<int>(name.size()));
       }
       std::string text;
       auto e = ReadExpression(*node, fmt::format("equation for '{}'", name), &text);
-      equation_slot[*index] = builder.Compile(
-          *e, [&](const Expression& s) { return resolve(s, *node, text); });
+      equation_slot[*index] =
+          builder.Compile(*e, [&](const Expression& s) { return resolve(s, *node, text); });
       source->equations[*index] = text;
     }
   }
@@ -384,8 +360,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
     if (equation_slot[i] < 0) {
       const toml::node* state = states->get(info->states[i].name);
       Fail(KeyOf(*state),
-           fmt::format("state '{}' has no equation in [equations]",
-                       info->states[i].name),
+           fmt::format("state '{}' has no equation in [equations]", info->states[i].name),
            static_cast<int>(info->states[i].name.size()));
     }
     builder.AddResult(equation_slot[i]);
@@ -410,40 +385,33 @@ void Loader::Load(ModelSource* source, Tape* equation_tape,
             (key == "unit" ? symbol.unit : symbol.description) = *s;
           } else {
             Fail(KeyOf(*field), fmt::format("output '{}': unknown field '{}' "
-                                         "(known: expression, unit, "
-                                         "description)",
-                                         name, key));
+                                            "(known: expression, unit, "
+                                            "description)",
+                                            name, key));
           }
         }
-        if (!expression_node)
-          Fail(At(*node), fmt::format("output '{}' has no expression", name));
+        if (!expression_node) Fail(At(*node), fmt::format("output '{}' has no expression", name));
       }
       std::string text;
-      auto e = ReadExpression(*expression_node,
-                              fmt::format("output '{}'", name), &text);
+      auto e = ReadExpression(*expression_node, fmt::format("output '{}'", name), &text);
       // Definitions are compiled again into this program as needed.
       std::map<std::string, int32_t> local_definitions;
       std::function<SymbolRef(const Expression&, const toml::node&)> output_resolve;
-      output_resolve = [&](const Expression& s,
-                           const toml::node& where) -> SymbolRef {
-        if (auto it = definition_index.find(s.name);
-            it != definition_index.end()) {
+      output_resolve = [&](const Expression& s, const toml::node& where) -> SymbolRef {
+        if (auto it = definition_index.find(s.name); it != definition_index.end()) {
           auto found = local_definitions.find(s.name);
-          if (found != local_definitions.end())
-            return {SymbolRef::Kind::kSlot, found->second};
+          if (found != local_definitions.end()) return {SymbolRef::Kind::kSlot, found->second};
           const Definition& d = definitions[it->second];
-          const int32_t slot = output_builder.Compile(
-              *d.expression,
-              [&](const Expression& inner) { return output_resolve(inner, *d.node); });
+          const int32_t slot = output_builder.Compile(*d.expression, [&](const Expression& inner) {
+            return output_resolve(inner, *d.node);
+          });
           local_definitions[s.name] = slot;
           return {SymbolRef::Kind::kSlot, slot};
         }
         return resolve(s, where, "");
       };
       output_builder.AddResult(output_builder.Compile(
-          *e, [&](const Expression& s) {
-            return output_resolve(s, *expression_node);
-          }));
+          *e, [&](const Expression& s) { return output_resolve(s, *expression_node); }));
       info->outputs.push_back(symbol);
       source->outputs.push_back({name, text, symbol.unit, symbol.description});
     }
@@ -461,8 +429,8 @@ T* Scratch(size_t size) {
 
 }  // namespace
 
-std::shared_ptr<TextModel> TextModel::LoadString(
-    const std::string& text, const std::string& source_name) {
+std::shared_ptr<TextModel> TextModel::LoadString(const std::string& text,
+                                                 const std::string& source_name) {
   auto model = std::shared_ptr<TextModel>(new TextModel());
   Loader loader(text, source_name);
   loader.Load(&model->source_, &model->equation_tape_, &model->output_tape_);
@@ -479,41 +447,36 @@ std::shared_ptr<TextModel> TextModel::LoadFile(const std::string& path) {
 }
 
 template <class T>
-void TextModel::EvaluateGeneric(const T* x, const T* p, const T* u,
-                                T* f) const {
+void TextModel::EvaluateGeneric(const T* x, const T* p, const T* u, T* f) const {
   T* s = Scratch<T>(equation_tape_.code().size());
   equation_tape_.Run(x, p, u, s);
   const auto& results = equation_tape_.results();
   for (size_t i = 0; i < results.size(); ++i) f[i] = s[results[i]];
 }
 
-void TextModel::Evaluate(const double* x, const double* p, const double* u,
-                         double* f) const {
+void TextModel::Evaluate(const double* x, const double* p, const double* u, double* f) const {
   equation_tape_.RunCached(x, p, u, source_.info.parameter_count(), f);
 }
-void TextModel::Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                         Dual* f) const {
+void TextModel::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void TextModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                         Jet2* f) const {
+void TextModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const {
   EvaluateGeneric(x, p, u, f);
 }
-void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                         const ComplexJet3* u, ComplexJet3* f) const {
+void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                         ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 
 std::vector<std::string> TextModel::EquationText() const {
   std::vector<std::string> lines;
   for (size_t i = 0; i < source_.equations.size(); ++i)
-    lines.push_back(fmt::format("{}' = {}", source_.info.states[i].name,
-                                source_.equations[i]));
+    lines.push_back(fmt::format("{}' = {}", source_.info.states[i].name, source_.equations[i]));
   return lines;
 }
 
-void TextModel::EvaluateOutputs(const double* x, const double* p,
-                                const double* u, double* y) const {
+void TextModel::EvaluateOutputs(const double* x, const double* p, const double* u,
+                                double* y) const {
   double* s = Scratch<double>(output_tape_.code().size());
   output_tape_.Run(x, p, u, s);
   const auto& results = output_tape_.results();

@@ -12,12 +12,9 @@ namespace bifctl {
 
 std::optional<double> ParseValue(const std::string& raw) {
   std::string text = raw;
-  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
-    text.pop_back();
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   size_t start = 0;
-  while (start < text.size() &&
-         std::isspace(static_cast<unsigned char>(text[start])))
-    ++start;
+  while (start < text.size() && std::isspace(static_cast<unsigned char>(text[start]))) ++start;
   text = text.substr(start);
   if (text.empty()) return std::nullopt;
   double scale = 1.0;
@@ -33,24 +30,20 @@ std::optional<double> ParseValue(const std::string& raw) {
   strip("deg", M_PI / 180.0) || strip("rad", 1.0);
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !std::isfinite(v))
-    return std::nullopt;
+  if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
   return v * scale;
 }
 
-std::pair<std::string, double> ParseAssignment(const std::string& text,
-                                               const std::string& option) {
+std::pair<std::string, double> ParseAssignment(const std::string& text, const std::string& option) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw InputError(fmt::format("{} expects name=value, got '{}'", option,
-                                 text));
+    throw InputError(fmt::format("{} expects name=value, got '{}'", option, text));
   }
   const std::string name = text.substr(0, eq);
   const auto value = ParseValue(text.substr(eq + 1));
   if (!value) {
-    throw InputError(fmt::format(
-        "{} {}: '{}' is not a number (examples: 0.25, -1e-3, 15deg)", option,
-        name, text.substr(eq + 1)));
+    throw InputError(fmt::format("{} {}: '{}' is not a number (examples: 0.25, -1e-3, 15deg)",
+                                 option, name, text.substr(eq + 1)));
   }
   return {name, *value};
 }

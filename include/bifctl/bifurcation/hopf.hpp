@@ -25,9 +25,9 @@ struct HopfNormalForm {
   int parameter = -1;
   std::string parameter_name;
   double mu_c = 0.0;
-  double omega = 0.0;                      // critical eigenvalue i omega
-  double transversality = 0.0;             // alpha'(mu_c) = d Re(lambda)/d mu
-  double frequency_rate = 0.0;             // d Im(lambda)/d mu
+  double omega = 0.0;           // critical eigenvalue i omega
+  double transversality = 0.0;  // alpha'(mu_c) = d Re(lambda)/d mu
+  double frequency_rate = 0.0;  // d Im(lambda)/d mu
   Eigen::VectorXcd noncritical_eigenvalues;
   int normalise_component = 0;
   Eigen::VectorXcd r;  // L0 r = i omega r, r_k = 1
@@ -37,10 +37,10 @@ struct HopfNormalForm {
   // c1 = 2 l Q0(r,a) + l Q0(conj r, b) + (3/4) l C0(r, r, conj r): the cubic
   // normal-form coefficient for x = Re(z r), z' = (lambda + c1 |z|^2) z.
   std::complex<double> c1;
-  double beta2 = 0.0;  // 2 Re c1: < 0 supercritical (stable orbits)
-  double l1 = 0.0;     // Kuznetsov's first Lyapunov coefficient
-  double mu2 = 0.0;    // mu - mu_c = mu2 eps^2
-  double tau2 = 0.0;   // T = (2 pi / omega) (1 + tau2 eps^2)
+  double beta2 = 0.0;          // 2 Re c1: < 0 supercritical (stable orbits)
+  double l1 = 0.0;             // Kuznetsov's first Lyapunov coefficient
+  double mu2 = 0.0;            // mu - mu_c = mu2 eps^2
+  double tau2 = 0.0;           // T = (2 pi / omega) (1 + tau2 eps^2)
   double refined_shift = 0.0;  // how far the refinement moved mu_c
 
   bool supercritical() const { return beta2 < 0; }
@@ -58,22 +58,19 @@ struct HopfNormalForm {
 // Moves an approximate Hopf point onto Re(lambda) = 0 by Newton iteration
 // in the parameter (equilibrium re-solved at each step, exact derivative of
 // the eigenvalue). Returns the refined point; NumericalError on failure.
-OperatingPoint RefineHopfPoint(const Model& model, const OperatingPoint& guess,
-                               int parameter, double tolerance = 1e-13);
+OperatingPoint RefineHopfPoint(const Model& model, const OperatingPoint& guess, int parameter,
+                               double tolerance = 1e-13);
 
 // Throws NumericalError if the point has no simple pair of imaginary
 // eigenvalues.
-HopfNormalForm ComputeHopfNormalForm(const Model& model,
-                                     const OperatingPoint& at, int parameter,
+HopfNormalForm ComputeHopfNormalForm(const Model& model, const OperatingPoint& at, int parameter,
                                      const HopfOptions& options = {});
 
 // Rate of change of the critical eigenvalue with the parameter along the
 // equilibrium branch (the equilibrium moves: dx/dmu = -f_x^-1 f_mu), for a
 // direction in parameter space `dp`.
-std::complex<double> EigenvalueRate(const Model& model,
-                                    const OperatingPoint& at,
-                                    const Eigen::VectorXd& dp,
-                                    const Eigen::VectorXcd& r,
+std::complex<double> EigenvalueRate(const Model& model, const OperatingPoint& at,
+                                    const Eigen::VectorXd& dp, const Eigen::VectorXcd& r,
                                     const Eigen::VectorXcd& l);
 
 }  // namespace bifctl

@@ -14,13 +14,13 @@ namespace bifctl {
 struct HopfSensitivity {
   std::string parameter;
   double value = 0.0;
-  double dmu_c = 0.0;   // d mu_c / dp
-  double dbeta2 = 0.0;  // d beta2 / dp (NaN if the Hopf point is lost)
+  double dmu_c = 0.0;    // d mu_c / dp
+  double dbeta2 = 0.0;   // d beta2 / dp (NaN if the Hopf point is lost)
   double d2beta2 = 0.0;  // second derivative: ~0 when beta2 is affine in p
 };
 
-std::vector<HopfSensitivity> ComputeHopfSensitivities(
-    const Model& model, const HopfNormalForm& hopf,
-    const HopfOptions& options = {});
+std::vector<HopfSensitivity> ComputeHopfSensitivities(const Model& model,
+                                                      const HopfNormalForm& hopf,
+                                                      const HopfOptions& options = {});
 
 }  // namespace bifctl

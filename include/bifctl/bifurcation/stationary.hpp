@@ -59,19 +59,15 @@ struct StationaryCoefficients {
   double beta1 = 0.0;
   double beta2 = 0.0;
 };
-StationaryCoefficients ComputeStationaryCoefficients(const Model& model,
-                                                     const OperatingPoint& at,
+StationaryCoefficients ComputeStationaryCoefficients(const Model& model, const OperatingPoint& at,
                                                      int normalise_component = 0);
 
-FoldNormalForm ComputeFoldNormalForm(const Model& model,
-                                     const OperatingPoint& at, int parameter,
+FoldNormalForm ComputeFoldNormalForm(const Model& model, const OperatingPoint& at, int parameter,
                                      int normalise_component = 0);
 
 // At points[index] of `branch` (its tangent gives the direction along the
 // branch for alpha').
-BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model,
-                                                   const Branch& branch,
-                                                   int index,
-                                                   int normalise_component = 0);
+BranchPointNormalForm ComputeBranchPointNormalForm(const Model& model, const Branch& branch,
+                                                   int index, int normalise_component = 0);
 
 }  // namespace bifctl

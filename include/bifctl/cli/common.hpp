@@ -47,11 +47,9 @@ struct Setup {
 };
 Setup PrepareModel(const CommonArgs& args);
 
-ContinuationOptions MakeContinuationOptions(const BranchArgs& args, double from,
-                                            double to);
+ContinuationOptions MakeContinuationOptions(const BranchArgs& args, double from, double to);
 
 // Writes --json and --csv (atomically) once everything is computed.
-void WriteOutputs(const CommonArgs& args, const nlohmann::json& json,
-                  const std::string& csv);
+void WriteOutputs(const CommonArgs& args, const nlohmann::json& json, const std::string& csv);
 
 }  // namespace bifctl

@@ -114,7 +114,6 @@ Branch Continue(ModelPtr model, const OperatingPoint& start, int parameter,
 // Tangent of the other branch through a branch point (n + 1 components,
 // oriented towards increasing parameter), from the algebraic branching
 // equation on the two-dimensional null space of [f_x f_p].
-Eigen::VectorXd BranchSwitchTangent(const Model& model, const Branch& branch,
-                                    int point_index);
+Eigen::VectorXd BranchSwitchTangent(const Model& model, const Branch& branch, int point_index);
 
 }  // namespace bifctl

@@ -33,16 +33,13 @@ struct EquilibriumResult {
   std::string message;  // why it stopped, in words
   Eigen::MatrixXd jacobian;
   Spectrum spectrum;
-  bool converged() const {
-    return termination == NewtonTermination::kConverged;
-  }
+  bool converged() const { return termination == NewtonTermination::kConverged; }
 };
 
 // Damped Newton from the guess in `start.x`. Never throws for numerical
 // failure: the result says why it stopped. Throws InputError when f is not
 // finite at the guess.
-EquilibriumResult SolveEquilibrium(const Model& model,
-                                   const OperatingPoint& start,
+EquilibriumResult SolveEquilibrium(const Model& model, const OperatingPoint& start,
                                    const NewtonOptions& options = {});
 
 }  // namespace bifctl

@@ -18,14 +18,11 @@ class ClosedLoopModel final : public Model {
  public:
   ClosedLoopModel(ModelPtr open_loop, FeedbackLaw law);
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u,
-                double* f) const override;
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                Dual* f) const override;
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                Jet2* f) const override;
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                const ComplexJet3* u, ComplexJet3* f) const override;
+  void Evaluate(const double* x, const double* p, const double* u, double* f) const override;
+  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override;
+  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
+  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                ComplexJet3* f) const override;
   const FeedbackLaw& law() const { return law_; }
 
  private:
@@ -44,14 +41,11 @@ class WashoutModel final : public Model {
   // d > 0 (the filter s/(s+d) must be stable); InputError otherwise.
   WashoutModel(ModelPtr open_loop, std::vector<int> filtered_states, double d);
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u,
-                double* f) const override;
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                Dual* f) const override;
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                Jet2* f) const override;
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                const ComplexJet3* u, ComplexJet3* f) const override;
+  void Evaluate(const double* x, const double* p, const double* u, double* f) const override;
+  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override;
+  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
+  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                ComplexJet3* f) const override;
   const std::vector<int>& filtered_states() const { return filtered_; }
   int open_loop_state_count() const { return n_; }
   // The equilibrium of the augmented model for an open-loop equilibrium x:

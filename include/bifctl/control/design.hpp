@@ -57,7 +57,7 @@ struct HopfDesign {
   ModelPtr design_model;  // the model the law acts on (augmented with washout)
   HopfNormalForm open_loop;
   CriticalSeries series;
-  FeedbackLaw law;                 // with the designed gains
+  FeedbackLaw law;  // with the designed gains
   QuadraticPolynomial beta2_of_gains;
   double target_beta2 = 0.0;
   double predicted_beta2 = 0.0;    // the polynomial at the gains
@@ -72,8 +72,8 @@ struct HopfDesign {
 // first). Throws InputError for invalid options, NumericalError when there
 // is no Hopf point; an unreachable goal is a result with status kUnreachable
 // and the reason.
-HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess,
-                             int parameter, const DesignOptions& options);
+HopfDesign DesignHopfControl(ModelPtr model, const OperatingPoint& hopf_guess, int parameter,
+                             const DesignOptions& options);
 
 // The gains as functions of a second parameter: the Hopf point is followed
 // in `parameter` while `scheduled` takes each of `values`, and designed at
@@ -83,9 +83,8 @@ struct ScheduledDesign {
   std::vector<double> values;
   std::vector<HopfDesign> designs;
 };
-ScheduledDesign DesignHopfSchedule(ModelPtr model, const OperatingPoint& hopf_guess,
-                                   int parameter, int scheduled,
-                                   const std::vector<double>& values,
+ScheduledDesign DesignHopfSchedule(ModelPtr model, const OperatingPoint& hopf_guess, int parameter,
+                                   int scheduled, const std::vector<double>& values,
                                    const DesignOptions& options);
 
 // The analogous design at a pitchfork (target beta2) or transcritical

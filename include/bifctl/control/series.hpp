@@ -16,9 +16,9 @@ namespace bifctl {
 
 struct InputSeries {
   std::string name;
-  Eigen::VectorXd gamma;          // f_u
-  Eigen::MatrixXd L1;             // f_xu
-  std::complex<double> l_gamma;   // controllability of the critical mode
+  Eigen::VectorXd gamma;         // f_u
+  Eigen::MatrixXd L1;            // f_xu
+  std::complex<double> l_gamma;  // controllability of the critical mode
   // Re{-2 l Q0(r, L0^-1 gamma / 2) + l Q0(conj r, (2 i w - L0)^-1 gamma / 2)
   //     + l [2 L1 r + L1 conj r] / 4}: nonzero means a quadratic law
   // stabilises even when l gamma = 0 (it is half the rate of beta2 in K for

@@ -11,10 +11,10 @@
 namespace bifctl {
 
 struct DesignVerification {
-  HopfNormalForm closed_loop;  // from the closed-loop model file
-  double mu_c_shift = 0.0;     // closed - open
-  double beta2_error = 0.0;    // closed - target
-  bool mu_c_unchanged = false; // within 1e-8 (relative)
+  HopfNormalForm closed_loop;    // from the closed-loop model file
+  double mu_c_shift = 0.0;       // closed - open
+  double beta2_error = 0.0;      // closed - target
+  bool mu_c_unchanged = false;   // within 1e-8 (relative)
   bool beta2_on_target = false;  // within 1e-6 (relative)
   bool passed() const { return mu_c_unchanged && beta2_on_target; }
 };
@@ -22,8 +22,7 @@ struct DesignVerification {
 // Continues the closed loop in the design parameter over [from, to] (which
 // must contain the Hopf point) and analyses the Hopf point nearest to the
 // open-loop one. NumericalError when none is found.
-DesignVerification VerifyDesign(const HopfDesign& design,
-                                const std::string& closed_loop_toml, double from,
-                                double to);
+DesignVerification VerifyDesign(const HopfDesign& design, const std::string& closed_loop_toml,
+                                double from, double to);
 
 }  // namespace bifctl

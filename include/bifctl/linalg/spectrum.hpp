@@ -22,8 +22,7 @@ struct Spectrum {
 };
 
 // Real parts within `zero_tolerance * max(1, |J|)` of zero count as neutral.
-Spectrum ComputeSpectrum(const Eigen::MatrixXd& jacobian,
-                         bool with_vectors = true,
+Spectrum ComputeSpectrum(const Eigen::MatrixXd& jacobian, bool with_vectors = true,
                          double zero_tolerance = 1e-9);
 
 }  // namespace bifctl

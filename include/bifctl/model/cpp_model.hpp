@@ -17,17 +17,15 @@
 namespace bifctl {
 
 template <class M>
-concept CppModelDefinition =
-    std::copy_constructible<M> &&
-    requires(const M m, const double* x, double* f, const Dual* dx, Dual* df,
-             const Jet2* jx, Jet2* jf, const ComplexJet3* cx,
-             ComplexJet3* cf) {
-      { M::Info() } -> std::convertible_to<ModelInfo>;
-      m.Rhs(x, x, x, f);
-      m.Rhs(dx, dx, dx, df);
-      m.Rhs(jx, jx, jx, jf);
-      m.Rhs(cx, cx, cx, cf);
-    };
+concept CppModelDefinition = std::copy_constructible<M> &&
+    requires(const M m, const double* x, double* f, const Dual* dx, Dual* df, const Jet2* jx,
+             Jet2* jf, const ComplexJet3* cx, ComplexJet3* cf) {
+  { M::Info() } -> std::convertible_to<ModelInfo>;
+  m.Rhs(x, x, x, f);
+  m.Rhs(dx, dx, dx, df);
+  m.Rhs(jx, jx, jx, jf);
+  m.Rhs(cx, cx, cx, cf);
+};
 
 template <CppModelDefinition M>
 class CppModel final : public Model {
@@ -36,20 +34,17 @@ class CppModel final : public Model {
     info_.source = "built-in";
   }
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u,
-                double* f) const override {
+  void Evaluate(const double* x, const double* p, const double* u, double* f) const override {
     definition_.Rhs(x, p, u, f);
   }
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                Dual* f) const override {
+  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override {
     definition_.Rhs(x, p, u, f);
   }
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                Jet2* f) const override {
+  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override {
     definition_.Rhs(x, p, u, f);
   }
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                const ComplexJet3* u, ComplexJet3* f) const override {
+  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                ComplexJet3* f) const override {
     definition_.Rhs(x, p, u, f);
   }
   std::vector<std::string> EquationText() const override {

@@ -34,40 +34,33 @@ Eigen::VectorXd Rhs(const Model& model, const OperatingPoint& at);
 // f_x, n x n.
 Eigen::MatrixXd StateJacobian(const Model& model, const OperatingPoint& at);
 // [f_x f_p(index)], n x (n + 1): the Jacobian of the continuation problem.
-Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at,
-                                 int parameter);
+Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, int parameter);
 // df/dp_index.
-Eigen::VectorXd ParameterDerivative(const Model& model,
-                                    const OperatingPoint& at, int parameter);
+Eigen::VectorXd ParameterDerivative(const Model& model, const OperatingPoint& at, int parameter);
 // f_u, n x m.
 Eigen::MatrixXd InputJacobian(const Model& model, const OperatingPoint& at);
 
 // D^K f [d_1, ..., d_K] for K = 1, 2, 3 (complex directions allowed).
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1);
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1, const Direction& d2);
-Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at,
-                            const Direction& d1, const Direction& d2,
-                            const Direction& d3);
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1);
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2);
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3);
 
 // Taylor forms in the state: Q0(a, b) = (1/2) D2f[a, b],
 // C0(a, b, c) = (1/6) D3f[a, b, c].
-Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at,
-                    const Eigen::VectorXcd& a, const Eigen::VectorXcd& b);
-Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at,
-                    const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
-                    const Eigen::VectorXcd& c);
+Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,
+                    const Eigen::VectorXcd& b);
+Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,
+                    const Eigen::VectorXcd& b, const Eigen::VectorXcd& c);
 
 // d/ds f_x(x(s), p(s)) along a real direction t = (t_x, t_p): the rate of
 // change of the Jacobian along a branch. Column j is D2f[e_j, t].
 Eigen::MatrixXd JacobianDerivative(const Model& model, const OperatingPoint& at,
-                                   const Eigen::VectorXd& tx,
-                                   const Eigen::VectorXd& tp);
+                                   const Eigen::VectorXd& tx, const Eigen::VectorXd& tp);
 
 // Throws InputError naming the first equation that is NaN or Inf at `at`
 // (use `context` to say which point, e.g. "at the starting point").
-void RequireFinite(const Model& model, const OperatingPoint& at,
-                   const std::string& context);
+void RequireFinite(const Model& model, const OperatingPoint& at, const std::string& context);
 
 }  // namespace bifctl

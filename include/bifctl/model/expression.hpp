@@ -37,8 +37,7 @@ struct Expression {
 std::unique_ptr<Expression> ParseExpression(std::string_view text);
 
 // Every symbol (not function) name the expression refers to, with offsets.
-void CollectSymbols(const Expression& e,
-                    std::vector<const Expression*>* symbols);
+void CollectSymbols(const Expression& e, std::vector<const Expression*>* symbols);
 
 // The function table: arity of a known function, or -1.
 int FunctionArity(std::string_view name);

@@ -151,12 +151,8 @@ BIFCTL_JET_UNARY(cos, [x](int k) {
   const double v[4] = {std::cos(x), -std::sin(x), -std::cos(x), std::sin(x)};
   return v[k % 4];
 })
-BIFCTL_JET_UNARY(sinh, [x](int k) {
-  return (k % 2) ? std::cosh(x) : std::sinh(x);
-})
-BIFCTL_JET_UNARY(cosh, [x](int k) {
-  return (k % 2) ? std::sinh(x) : std::cosh(x);
-})
+BIFCTL_JET_UNARY(sinh, [x](int k) { return (k % 2) ? std::cosh(x) : std::sinh(x); })
+BIFCTL_JET_UNARY(cosh, [x](int k) { return (k % 2) ? std::sinh(x) : std::cosh(x); })
 BIFCTL_JET_UNARY(tan, [x](int k) {
   const double t = std::tan(x), s = 1.0 + t * t;
   const double v[4] = {t, s, 2.0 * t * s, s * (2.0 + 6.0 * t * t)};
@@ -174,14 +170,12 @@ BIFCTL_JET_UNARY(sqrt, [x](int k) {
 })
 BIFCTL_JET_UNARY(asin, [x](int k) {
   const double w = 1.0 - x * x, s = std::sqrt(w);
-  const double v[4] = {std::asin(x), 1.0 / s, x / (w * s),
-                       (1.0 + 2.0 * x * x) / (w * w * s)};
+  const double v[4] = {std::asin(x), 1.0 / s, x / (w * s), (1.0 + 2.0 * x * x) / (w * w * s)};
   return v[k];
 })
 BIFCTL_JET_UNARY(acos, [x](int k) {
   const double w = 1.0 - x * x, s = std::sqrt(w);
-  const double v[4] = {std::acos(x), -1.0 / s, -x / (w * s),
-                       -(1.0 + 2.0 * x * x) / (w * w * s)};
+  const double v[4] = {std::acos(x), -1.0 / s, -x / (w * s), -(1.0 + 2.0 * x * x) / (w * w * s)};
   return v[k];
 })
 BIFCTL_JET_UNARY(atan, [x](int k) {

@@ -53,19 +53,15 @@ class Model {
   virtual ~Model() = default;
   virtual const ModelInfo& info() const = 0;
 
-  virtual void Evaluate(const double* x, const double* p, const double* u,
-                        double* f) const = 0;
-  virtual void Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                        Dual* f) const = 0;
-  virtual void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                        Jet2* f) const = 0;
-  virtual void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                        const ComplexJet3* u, ComplexJet3* f) const = 0;
+  virtual void Evaluate(const double* x, const double* p, const double* u, double* f) const = 0;
+  virtual void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const = 0;
+  virtual void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const = 0;
+  virtual void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                        ComplexJet3* f) const = 0;
 
   // Optional outputs y = h(x, p, u); models without outputs return false.
   virtual bool has_outputs() const { return false; }
-  virtual void EvaluateOutputs(const double* x, const double* p,
-                               const double* u, double* y) const;
+  virtual void EvaluateOutputs(const double* x, const double* p, const double* u, double* y) const;
 
   // Human-readable equations, one line per state (for `bifctl info`).
   virtual std::vector<std::string> EquationText() const { return {}; }

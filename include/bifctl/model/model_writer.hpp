@@ -9,8 +9,7 @@
 namespace bifctl {
 
 // `comment` becomes leading '#' lines (may be multi-line).
-std::string WriteModelToml(const ModelSource& source,
-                           const std::string& comment = "");
+std::string WriteModelToml(const ModelSource& source, const std::string& comment = "");
 
 // A TOML basic string with quotes and escapes.
 std::string TomlString(const std::string& text);

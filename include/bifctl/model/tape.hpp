@@ -67,8 +67,8 @@ class Tape {
 
   // Plain double evaluation that reuses the parameter-only part while p is
   // unchanged (per thread).
-  void RunCached(const double* x, const double* p, const double* u,
-                 int parameter_count, double* results) const;
+  void RunCached(const double* x, const double* p, const double* u, int parameter_count,
+                 double* results) const;
 
  private:
   friend class TapeBuilder;
@@ -101,9 +101,7 @@ class TapeBuilder {
   // (c*s/V)*p: a few ulps of difference, one division less per call.
   int32_t CompileProduct(const Expression& e, const SymbolResolver& resolve);
   bool Varying(int32_t slot) const { return varying_[slot] != 0; }
-  bool IsConst(int32_t slot) const {
-    return tape_.code_[slot].op == OpCode::kConst;
-  }
+  bool IsConst(int32_t slot) const { return tape_.code_[slot].op == OpCode::kConst; }
   double ConstValue(int32_t slot) const { return tape_.code_[slot].value; }
   struct Key {
     OpCode op;
@@ -121,39 +119,90 @@ class TapeBuilder {
 
 template <class T>
 void Tape::Run(const T* x, const T* p, const T* u, T* s, int begin) const {
-  using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos,
-      std::cosh, std::exp, std::log, std::pow, std::sin, std::sinh, std::sqrt,
-      std::tan, std::tanh;
+  using std::abs, std::acos, std::asin, std::atan, std::atan2, std::cos, std::cosh, std::exp,
+      std::log, std::pow, std::sin, std::sinh, std::sqrt, std::tan, std::tanh;
   const int n = static_cast<int>(code_.size());
   for (int i = begin; i < n; ++i) {
     const Instruction& in = code_[i];
     switch (in.op) {
-      case OpCode::kConst: s[i] = T(in.value); break;
-      case OpCode::kState: s[i] = x[in.a]; break;
-      case OpCode::kParam: s[i] = p[in.a]; break;
-      case OpCode::kInput: s[i] = u[in.a]; break;
-      case OpCode::kAdd: s[i] = s[in.a] + s[in.b]; break;
-      case OpCode::kSub: s[i] = s[in.a] - s[in.b]; break;
-      case OpCode::kMul: s[i] = s[in.a] * s[in.b]; break;
-      case OpCode::kDiv: s[i] = s[in.a] / s[in.b]; break;
-      case OpCode::kNeg: s[i] = -s[in.a]; break;
-      case OpCode::kPowInt: s[i] = ipow(s[in.a], in.integer); break;
-      case OpCode::kPowConst: s[i] = pow(s[in.a], in.value); break;
-      case OpCode::kPow: s[i] = pow(s[in.a], s[in.b]); break;
-      case OpCode::kSin: s[i] = sin(s[in.a]); break;
-      case OpCode::kCos: s[i] = cos(s[in.a]); break;
-      case OpCode::kTan: s[i] = tan(s[in.a]); break;
-      case OpCode::kAsin: s[i] = asin(s[in.a]); break;
-      case OpCode::kAcos: s[i] = acos(s[in.a]); break;
-      case OpCode::kAtan: s[i] = atan(s[in.a]); break;
-      case OpCode::kSinh: s[i] = sinh(s[in.a]); break;
-      case OpCode::kCosh: s[i] = cosh(s[in.a]); break;
-      case OpCode::kTanh: s[i] = tanh(s[in.a]); break;
-      case OpCode::kExp: s[i] = exp(s[in.a]); break;
-      case OpCode::kLog: s[i] = log(s[in.a]); break;
-      case OpCode::kSqrt: s[i] = sqrt(s[in.a]); break;
-      case OpCode::kAbs: s[i] = abs(s[in.a]); break;
-      case OpCode::kAtan2: s[i] = atan2(s[in.a], s[in.b]); break;
+      case OpCode::kConst:
+        s[i] = T(in.value);
+        break;
+      case OpCode::kState:
+        s[i] = x[in.a];
+        break;
+      case OpCode::kParam:
+        s[i] = p[in.a];
+        break;
+      case OpCode::kInput:
+        s[i] = u[in.a];
+        break;
+      case OpCode::kAdd:
+        s[i] = s[in.a] + s[in.b];
+        break;
+      case OpCode::kSub:
+        s[i] = s[in.a] - s[in.b];
+        break;
+      case OpCode::kMul:
+        s[i] = s[in.a] * s[in.b];
+        break;
+      case OpCode::kDiv:
+        s[i] = s[in.a] / s[in.b];
+        break;
+      case OpCode::kNeg:
+        s[i] = -s[in.a];
+        break;
+      case OpCode::kPowInt:
+        s[i] = ipow(s[in.a], in.integer);
+        break;
+      case OpCode::kPowConst:
+        s[i] = pow(s[in.a], in.value);
+        break;
+      case OpCode::kPow:
+        s[i] = pow(s[in.a], s[in.b]);
+        break;
+      case OpCode::kSin:
+        s[i] = sin(s[in.a]);
+        break;
+      case OpCode::kCos:
+        s[i] = cos(s[in.a]);
+        break;
+      case OpCode::kTan:
+        s[i] = tan(s[in.a]);
+        break;
+      case OpCode::kAsin:
+        s[i] = asin(s[in.a]);
+        break;
+      case OpCode::kAcos:
+        s[i] = acos(s[in.a]);
+        break;
+      case OpCode::kAtan:
+        s[i] = atan(s[in.a]);
+        break;
+      case OpCode::kSinh:
+        s[i] = sinh(s[in.a]);
+        break;
+      case OpCode::kCosh:
+        s[i] = cosh(s[in.a]);
+        break;
+      case OpCode::kTanh:
+        s[i] = tanh(s[in.a]);
+        break;
+      case OpCode::kExp:
+        s[i] = exp(s[in.a]);
+        break;
+      case OpCode::kLog:
+        s[i] = log(s[in.a]);
+        break;
+      case OpCode::kSqrt:
+        s[i] = sqrt(s[in.a]);
+        break;
+      case OpCode::kAbs:
+        s[i] = abs(s[in.a]);
+        break;
+      case OpCode::kAtan2:
+        s[i] = atan2(s[in.a], s[in.b]);
+        break;
       case OpCode::kMin:
         if constexpr (std::is_same_v<T, double>) {
           s[i] = s[in.b] < s[in.a] ? s[in.b] : s[in.a];

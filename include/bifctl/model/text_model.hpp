@@ -35,17 +35,13 @@ class TextModel final : public Model {
                                                const std::string& source_name);
 
   const ModelInfo& info() const override { return source_.info; }
-  void Evaluate(const double* x, const double* p, const double* u,
-                double* f) const override;
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u,
-                Dual* f) const override;
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u,
-                Jet2* f) const override;
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p,
-                const ComplexJet3* u, ComplexJet3* f) const override;
+  void Evaluate(const double* x, const double* p, const double* u, double* f) const override;
+  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override;
+  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
+  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
+                ComplexJet3* f) const override;
   bool has_outputs() const override { return !source_.info.outputs.empty(); }
-  void EvaluateOutputs(const double* x, const double* p, const double* u,
-                       double* y) const override;
+  void EvaluateOutputs(const double* x, const double* p, const double* u, double* y) const override;
   std::vector<std::string> EquationText() const override;
 
   // The model file text it was loaded from, and what it says.

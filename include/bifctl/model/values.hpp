@@ -13,7 +13,6 @@ namespace bifctl {
 std::optional<double> ParseValue(const std::string& text);
 
 // "name=value" -> (name, value); InputError with the offending text otherwise.
-std::pair<std::string, double> ParseAssignment(const std::string& text,
-                                               const std::string& option);
+std::pair<std::string, double> ParseAssignment(const std::string& text, const std::string& option);
 
 }  // namespace bifctl
