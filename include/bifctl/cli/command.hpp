@@ -27,5 +27,6 @@ std::unique_ptr<Command> MakeInfoCommand();
 std::unique_ptr<Command> MakeEquilibriumCommand();
 std::unique_ptr<Command> MakeContinueCommand();
 std::unique_ptr<Command> MakeHopfCommand();
+std::unique_ptr<Command> MakeDesignCommand();
 
 }  // namespace bifctl
