@@ -3,6 +3,7 @@
 // the closed loop from scratch, exported as model file, formulas, C and JSON.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <ostream>
@@ -45,7 +46,7 @@ std::shared_ptr<const TextModel> SourceOf(const ModelPtr& model) {
   throw InputError("this model has no model file to derive the closed loop from");
 }
 
-std::string SideBySide(const HopfDesign& d, const DesignVerification& v) {
+std::string SideBySide(const HopfDesign& d, const DesignVerification& v, double distance) {
   const HopfNormalForm& o = d.open_loop;
   const HopfNormalForm& c = v.closed_loop;
   std::string out = fmt::format("\n{:<34} {:>18} {:>18}\n", "", "open loop", "closed loop");
@@ -61,8 +62,10 @@ std::string SideBySide(const HopfDesign& d, const DesignVerification& v) {
   row("beta2", o.beta2, c.beta2);
   row("l1 (Kuznetsov)", o.l1, c.l1);
   row("mu2", o.mu2, c.mu2);
-  const double dmu = -0.1 * std::max(0.1, std::abs(o.mu_c)) *
-                     (o.transversality > 0 ? -1 : 1);  // the stable-orbit side
+  // At the goal's distance, or 10% of mu_c on the side of stable orbits.
+  const double dmu = distance != 0.0
+                         ? distance
+                         : -0.1 * std::max(0.1, std::abs(o.mu_c)) * (o.transversality > 0 ? -1 : 1);
   const double mu = o.mu_c + dmu;
   const std::string state = d.design_model->info().states[o.normalise_component].name;
   row(fmt::format("amplitude of {} at {} = {:.6g}", state, o.parameter_name, mu),
@@ -166,7 +169,8 @@ class DesignCommand : public Command {
     const DesignVerification v =
         VerifyDesign(d, closed_loop, d.open_loop.mu_c - span, d.open_loop.mu_c + span);
     out << "\nVerification on the closed-loop model file (continued and analysed from scratch):";
-    out << SideBySide(d, v);
+    out << SideBySide(
+        d, v, options.goal.kind == DesignGoalKind::kAmplitude ? options.goal.distance : 0.0);
     out << fmt::format("  mu_c shift {:.3e} ({}), beta2 - target {:.3e} ({})\n", v.mu_c_shift,
                        v.mu_c_unchanged ? "unchanged" : "MOVED", v.beta2_error,
                        v.beta2_on_target ? "on target" : "OFF TARGET");
@@ -327,22 +331,32 @@ class DesignCommand : public Command {
     return out;
   }
 
+  // The nonzero terms, largest first; at most 12 printed (all in design.json).
   static std::string FormatPolynomial(const HopfDesign& d) {
     const QuadraticPolynomial& q = d.beta2_of_gains;
-    std::string out = fmt::format(
-        "\nClosed-loop beta2 as a polynomial in the gains:\n  beta2 = {:.10g}", q.constant);
-    const double scale = std::max(1.0, std::abs(q.constant));
+    std::vector<std::pair<double, std::string>> terms;
     for (int k = 0; k < q.linear.size(); ++k)
-      if (std::abs(q.linear[k]) > 1e-12 * scale)
-        out += fmt::format(" {} {:.6g} {}", q.linear[k] < 0 ? "-" : "+", std::abs(q.linear[k]),
-                           d.law.GainName(k));
+      if (q.linear[k] != 0.0) terms.emplace_back(q.linear[k], d.law.GainName(k));
     for (int i = 0; i < q.linear.size(); ++i)
       for (int j = i; j < q.linear.size(); ++j) {
         const double h = (i == j ? 1.0 : 2.0) * q.quadratic(i, j);
-        if (std::abs(h) > 1e-12 * scale)
-          out += fmt::format(" {} {:.6g} {}*{}", h < 0 ? "-" : "+", std::abs(h), d.law.GainName(i),
-                             d.law.GainName(j));
+        if (h != 0.0)
+          terms.emplace_back(
+              h, i == j ? d.law.GainName(i) + "^2" : d.law.GainName(i) + "*" + d.law.GainName(j));
       }
+    std::stable_sort(terms.begin(), terms.end(), [](const auto& a, const auto& b) {
+      return std::abs(a.first) > std::abs(b.first);
+    });
+    std::string out = fmt::format(
+        "\nClosed-loop beta2 as a polynomial in the gains ({} nonzero terms):\n  beta2 = {:.10g}",
+        terms.size(), q.constant);
+    const size_t shown = std::min<size_t>(terms.size(), 12);
+    for (size_t t = 0; t < shown; ++t)
+      out += fmt::format("\n          {} {:.6g} {}", terms[t].first < 0 ? "-" : "+",
+                         std::abs(terms[t].first), terms[t].second);
+    if (shown < terms.size())
+      out += fmt::format("\n          ... {} smaller terms (all in design.json)",
+                         terms.size() - shown);
     return out + "\n";
   }
 
