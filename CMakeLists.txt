@@ -34,6 +34,25 @@ file(WRITE ${BIFCTL_GENERATED}/builtin_model_text.inc.tmp "${BIFCTL_BUILTIN_TEXT
 configure_file(${BIFCTL_GENERATED}/builtin_model_text.inc.tmp
                ${BIFCTL_GENERATED}/builtin_model_text.inc COPYONLY)
 
+# The F-16 data tables (shared/data/f16 beside the repository), compiled in
+# for the built-in F-16 models; without them the build still works and the
+# F-16 models report that their data is missing.
+set(BIFCTL_F16_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/f16
+    CACHE PATH "directory of the F-16 CSV tables")
+set(BIFCTL_F16_TEXT "")
+foreach(name cx cz cm cl cn dlda dldr dnda dndr damp thrust_idle thrust_mil thrust_max)
+  if(EXISTS ${BIFCTL_F16_DATA_DIR}/${name}.csv)
+    file(READ ${BIFCTL_F16_DATA_DIR}/${name}.csv text)
+    string(APPEND BIFCTL_F16_TEXT "    {\"${name}\", R\"bifctl_csv(${text})bifctl_csv\"},\n")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                 ${BIFCTL_F16_DATA_DIR}/${name}.csv)
+  else()
+    message(STATUS "F-16 data ${BIFCTL_F16_DATA_DIR}/${name}.csv not found: f16 models disabled")
+  endif()
+endforeach()
+file(WRITE ${BIFCTL_GENERATED}/f16_data.inc.tmp "${BIFCTL_F16_TEXT}")
+configure_file(${BIFCTL_GENERATED}/f16_data.inc.tmp ${BIFCTL_GENERATED}/f16_data.inc COPYONLY)
+
 file(GLOB_RECURSE BIFCTL_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
 # Developers may leave out modules under construction, e.g. -DBIFCTL_SKIP_MODULES=cycles.

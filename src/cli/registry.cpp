@@ -9,6 +9,7 @@ std::vector<std::unique_ptr<Command>> MakeCommands() {
   commands.push_back(MakeContinueCommand());
   commands.push_back(MakeHopfCommand());
   commands.push_back(MakeDesignCommand());
+  commands.push_back(MakeTrimCommand());
   return commands;
 }
 

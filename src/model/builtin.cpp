@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "bifctl/aircraft/f16.hpp"
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/text_model.hpp"
@@ -24,27 +25,26 @@ ModelInfo Hp115Model::Info() {
                  {"p", "rad/s", "roll rate", 0.0},
                  {"r", "rad/s", "yaw rate", 0.0},
                  {"phi", "rad", "roll angle", 0.0}};
-  info.parameters = {
-      {"alpha", "rad", "angle of attack (held constant)", 0.25},
-      {"rho", "kg/m^3", "air density", 0.906},
-      {"V", "m/s", "airspeed", 71.25},
-      {"m", "kg", "mass", 2154},
-      {"s", "m", "reference length in the rate terms (semi-span)", 3.05},
-      {"S", "m^2", "wing area", 40.18},
-      {"Ix", "kg m^2", "roll moment of inertia", 2182},
-      {"Iz", "kg m^2", "yaw moment of inertia", 25430},
-      {"Ixz", "kg m^2", "product of inertia", 1615},
-      {"g", "m/s^2", "gravitational acceleration", 9.81},
-      {"y1", "1/rad", "side force, linear in beta", -0.191},
-      {"y3", "1/rad^3", "side force, cubic in beta", -1.958},
-      {"l1", "1/rad", "rolling moment, linear in beta", -0.184},
-      {"l3", "1/rad^3", "rolling moment, cubic in beta", 0.0},
-      {"n1", "1/rad", "yawing moment, linear in beta", 0.07},
-      {"n3", "1/rad^3", "yawing moment, cubic in beta", 2.65},
-      {"qbar_factor", "1",
-       "dynamic pressure q = qbar_factor*rho*V^2: 0.5 as defined in (2.7), 1 "
-       "as printed in (4.1)",
-       0.5}};
+  info.parameters = {{"alpha", "rad", "angle of attack (held constant)", 0.25},
+                     {"rho", "kg/m^3", "air density", 0.906},
+                     {"V", "m/s", "airspeed", 71.25},
+                     {"m", "kg", "mass", 2154},
+                     {"s", "m", "reference length in the rate terms (semi-span)", 3.05},
+                     {"S", "m^2", "wing area", 40.18},
+                     {"Ix", "kg m^2", "roll moment of inertia", 2182},
+                     {"Iz", "kg m^2", "yaw moment of inertia", 25430},
+                     {"Ixz", "kg m^2", "product of inertia", 1615},
+                     {"g", "m/s^2", "gravitational acceleration", 9.81},
+                     {"y1", "1/rad", "side force, linear in beta", -0.191},
+                     {"y3", "1/rad^3", "side force, cubic in beta", -1.958},
+                     {"l1", "1/rad", "rolling moment, linear in beta", -0.184},
+                     {"l3", "1/rad^3", "rolling moment, cubic in beta", 0.0},
+                     {"n1", "1/rad", "yawing moment, linear in beta", 0.07},
+                     {"n3", "1/rad^3", "yawing moment, cubic in beta", 2.65},
+                     {"qbar_factor", "1",
+                      "dynamic pressure q = qbar_factor*rho*V^2: 0.5 as defined in (2.7), 1 "
+                      "as printed in (4.1)",
+                      0.5}};
   info.inputs = {{"dCl", "1", "rolling-moment coefficient increment", 0.0},
                  {"dCn", "1", "yawing-moment coefficient increment", 0.0}};
   return info;
@@ -63,10 +63,9 @@ std::vector<std::string> Hp115Model::EquationText() {
 template <class T>
 void Hp115Model::Rhs(const T* x, const T* p, const T* u, T* f) const {
   const T &beta = x[0], &roll = x[1], &yaw = x[2], &phi = x[3];
-  const T &alpha = p[0], &rho = p[1], &V = p[2], &m = p[3], &s = p[4],
-          &S = p[5], &Ix = p[6], &Iz = p[7], &Ixz = p[8], &g = p[9],
-          &y1 = p[10], &y3 = p[11], &l1 = p[12], &l3 = p[13], &n1 = p[14],
-          &n3 = p[15], &qbar_factor = p[16];
+  const T &alpha = p[0], &rho = p[1], &V = p[2], &m = p[3], &s = p[4], &S = p[5], &Ix = p[6],
+          &Iz = p[7], &Ixz = p[8], &g = p[9], &y1 = p[10], &y3 = p[11], &l1 = p[12], &l3 = p[13],
+          &n1 = p[14], &n3 = p[15], &qbar_factor = p[16];
   const T yp = 0.014 + 0.505 * alpha - 0.47 * alpha * alpha;
   const T lp = -0.132 + 0.08 * alpha;
   const T np = 0.0125 * alpha - 0.938 * alpha * alpha;
@@ -81,8 +80,7 @@ void Hp115Model::Rhs(const T* x, const T* p, const T* u, T* f) const {
   const T L = qSs * Cl, N = qSs * Cn;
   const T inertia_det = Ix * Iz - Ixz * Ixz;
   const T ca = cos(alpha), sa = sin(alpha);
-  f[0] = sa * roll - ca * yaw + g * ca / V * phi +
-         qbar_factor * rho * S * V / m * Cy;
+  f[0] = sa * roll - ca * yaw + g * ca / V * phi + qbar_factor * rho * S * V / m * Cy;
   f[1] = (Iz * L + Ixz * N) / inertia_det;
   f[2] = (Ix * N + Ixz * L) / inertia_det;
   f[3] = roll + tan(alpha) * yaw;
@@ -91,8 +89,9 @@ void Hp115Model::Rhs(const T* x, const T* p, const T* u, T* f) const {
 ModelInfo LorenzModel::Info() {
   ModelInfo info;
   info.name = "lorenz";
-  info.description = "Lorenz system x' = sigma (y - x), y' = x (rho - z) - y, "
-                     "z' = x y - beta z";
+  info.description =
+      "Lorenz system x' = sigma (y - x), y' = x (rho - z) - y, "
+      "z' = x y - beta z";
   info.states = {{"x", "1", "", 1.0}, {"y", "1", "", 1.0}, {"z", "1", "", 1.0}};
   info.parameters = {{"sigma", "1", "Prandtl number", 10.0},
                      {"rho", "1", "Rayleigh number", 28.0},
@@ -133,21 +132,22 @@ std::optional<std::string> BuiltinModelText(const std::string& name) {
 }
 
 std::vector<std::string> BuiltinModelNames() {
-  return {"hp115", "lorenz", "brusselator"};
+  std::vector<std::string> names = {"hp115", "lorenz", "brusselator"};
+  for (const auto& name : F16ModelNames()) names.push_back(name);
+  return names;
 }
 
 ModelPtr LoadModel(const std::string& name_or_path) {
   if (name_or_path == "hp115") return std::make_shared<CppModel<Hp115Model>>();
   if (name_or_path == "lorenz") return std::make_shared<CppModel<LorenzModel>>();
-  if (name_or_path == "brusselator")
-    return std::make_shared<CppModel<BrusselatorModel>>();
+  if (name_or_path == "brusselator") return std::make_shared<CppModel<BrusselatorModel>>();
+  if (ModelPtr f16 = MakeF16Model(name_or_path)) return f16;
   if (!std::filesystem::exists(name_or_path)) {
     std::string names;
     for (const auto& n : BuiltinModelNames()) names += (names.empty() ? "" : ", ") + n;
-    throw InputError({name_or_path, 0, 0},
-                     fmt::format("no such model file, and not a built-in "
-                                 "model (built-in: {})",
-                                 names));
+    throw InputError({name_or_path, 0, 0}, fmt::format("no such model file, and not a built-in "
+                                                       "model (built-in: {})",
+                                                       names));
   }
   return TextModel::LoadFile(name_or_path);
 }
@@ -155,15 +155,12 @@ ModelPtr LoadModel(const std::string& name_or_path) {
 }  // namespace bifctl
 
 namespace bifctl {
-#define BIFCTL_INSTANTIATE(MODEL)                                            \
-  template void MODEL::Rhs(const double*, const double*, const double*,      \
-                           double*) const;                                   \
-  template void MODEL::Rhs(const Dual*, const Dual*, const Dual*, Dual*)     \
-      const;                                                                 \
-  template void MODEL::Rhs(const Jet2*, const Jet2*, const Jet2*, Jet2*)     \
-      const;                                                                 \
-  template void MODEL::Rhs(const ComplexJet3*, const ComplexJet3*,           \
-                           const ComplexJet3*, ComplexJet3*) const;
+#define BIFCTL_INSTANTIATE(MODEL)                                                       \
+  template void MODEL::Rhs(const double*, const double*, const double*, double*) const; \
+  template void MODEL::Rhs(const Dual*, const Dual*, const Dual*, Dual*) const;         \
+  template void MODEL::Rhs(const Jet2*, const Jet2*, const Jet2*, Jet2*) const;         \
+  template void MODEL::Rhs(const ComplexJet3*, const ComplexJet3*, const ComplexJet3*,  \
+                           ComplexJet3*) const;
 BIFCTL_INSTANTIATE(Hp115Model)
 BIFCTL_INSTANTIATE(LorenzModel)
 BIFCTL_INSTANTIATE(BrusselatorModel)

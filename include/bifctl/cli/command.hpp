@@ -28,5 +28,6 @@ std::unique_ptr<Command> MakeEquilibriumCommand();
 std::unique_ptr<Command> MakeContinueCommand();
 std::unique_ptr<Command> MakeHopfCommand();
 std::unique_ptr<Command> MakeDesignCommand();
+std::unique_ptr<Command> MakeTrimCommand();
 
 }  // namespace bifctl
