@@ -27,6 +27,8 @@ std::unique_ptr<Command> MakeInfoCommand();
 std::unique_ptr<Command> MakeEquilibriumCommand();
 std::unique_ptr<Command> MakeContinueCommand();
 std::unique_ptr<Command> MakeHopfCommand();
+std::unique_ptr<Command> MakeSimulateCommand();
+std::unique_ptr<Command> MakeBasinCommand();
 std::unique_ptr<Command> MakeDesignCommand();
 std::unique_ptr<Command> MakeTrimCommand();
 
