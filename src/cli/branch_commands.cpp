@@ -9,6 +9,9 @@
 #include "bifctl/bifurcation/stationary.hpp"
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
+#include "bifctl/cli/cycle_runner.hpp"
+#include "bifctl/io/atomic_file.hpp"
+#include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/errors.hpp"
@@ -141,6 +144,11 @@ class BranchCommand : public Command {
                       "of continuing");
       cmd->add_flag("--no-sensitivity", no_sensitivity_,
                     "skip the table of sensitivities to every parameter");
+    } else {
+      cmd->add_flag("--cycles", with_cycles_,
+                    "also continue the periodic orbits from every Hopf point (see 'cycles')");
+      cmd->add_option("--cycles-csv", cycles_.csv_path, "write the orbit summary as CSV");
+      AddCycleOptions(cmd, &cycles_);
     }
     return cmd;
   }
@@ -209,18 +217,33 @@ class BranchCommand : public Command {
       }
       j["sensitivity"] = sensitivity;
     }
+    CycleReport cycles;
+    if (with_cycles_) {
+      std::vector<std::string> labels;
+      for (size_t k = 0; k < hopf_points.size(); ++k) labels.push_back(fmt::format("HB{}", k + 1));
+      cycles_.with_json = !args_.json_path.empty();
+      cycles = ContinueCyclesFromHopfPoints(s, parameter, hopf_points, labels, cycles_, from,
+                                            ParseOptionValue(branch_.to, "--to"));
+      out << cycles.text;
+      j["cycle_branches"] = cycles.json;
+      if (!cycles_.csv_path.empty())
+        WriteFileAtomically(cycles_.csv_path, CycleBranchesToCsv(info, cycles.branches));
+    }
     WriteOutputs(args_, j, BranchToCsv(info, branches.front()));
+    if (cycles.failed) err << "error: a branch of periodic orbits stopped early\n";
     const Branch& main = branches.front();
     if (main.termination == ContinuationTermination::kStepTooSmall ||
         main.termination == ContinuationTermination::kSingular) {
       err << "error: the branch stopped early: " << main.message << "\n";
       return 1;
     }
-    return 0;
+    return cycles.failed ? 1 : 0;
   }
 
  private:
   bool hopf_;
+  bool with_cycles_ = false;
+  CycleArgs cycles_;
   CommonArgs args_;
   BranchArgs branch_;
   std::string normalise_;

@@ -8,6 +8,7 @@ std::vector<std::unique_ptr<Command>> MakeCommands() {
   commands.push_back(MakeEquilibriumCommand());
   commands.push_back(MakeContinueCommand());
   commands.push_back(MakeHopfCommand());
+  commands.push_back(MakeCyclesCommand());
   commands.push_back(MakeSimulateCommand());
   commands.push_back(MakeBasinCommand());
   commands.push_back(MakeDesignCommand());

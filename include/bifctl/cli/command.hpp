@@ -27,6 +27,7 @@ std::unique_ptr<Command> MakeInfoCommand();
 std::unique_ptr<Command> MakeEquilibriumCommand();
 std::unique_ptr<Command> MakeContinueCommand();
 std::unique_ptr<Command> MakeHopfCommand();
+std::unique_ptr<Command> MakeCyclesCommand();
 std::unique_ptr<Command> MakeSimulateCommand();
 std::unique_ptr<Command> MakeBasinCommand();
 std::unique_ptr<Command> MakeDesignCommand();

@@ -1,0 +1,141 @@
+// One-parameter continuation of periodic orbits by orthogonal collocation
+// (collocation_system.hpp) and pseudo-arclength, in the style of the
+// equilibrium continuation: an iterator over its state with a thin batch
+// loop, events located on the branch, and an explicit termination.
+//
+// Each step: tangent predictor; Newton-chord corrector on the collocation
+// equations, periodicity, the integral phase condition
+// int_0^1 u(s).u_k'(s) ds = 0 (u_k the previous orbit) and the
+// pseudo-arclength condition
+// <t_u, u - u_k> + theta t_T (T - T_k) + t_mu (mu - mu_k) = ds
+// (theta = CycleOptions::period_weight; the chord matrix is the one already
+// factored at u_k for its tangent, refactored when convergence slows). At
+// the new point the Jacobian is factored once more: it gives the tangent
+// and the Floquet multipliers (floquet.hpp). The mesh is re-equidistributed
+// every `adapt_every` steps (mesh_adaptation.hpp).
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bifctl/cycles/collocation_system.hpp"
+#include "bifctl/cycles/cycle_events.hpp"
+#include "bifctl/cycles/floquet.hpp"
+#include "bifctl/cycles/periodic_orbit.hpp"
+#include "bifctl/model/derivatives.hpp"
+#include "bifctl/model/model.hpp"
+
+namespace bifctl {
+
+struct CycleOptions {
+  int ntst = 50;               // mesh intervals
+  int ncol = 4;                // Gauss points per interval, 2..7
+  int adapt_every = 3;         // re-equidistribute the mesh every so many steps; 0: fixed
+  double initial_step = 0.01;  // ds in the arclength of (u, theta T, mu)
+  double min_step = 1e-6;
+  double max_step = 0.1;
+  int max_steps = 500;
+  double parameter_min = -std::numeric_limits<double>::infinity();
+  double parameter_max = std::numeric_limits<double>::infinity();
+  // Initial direction of the parameter for a start from a given orbit.
+  int direction = +1;
+  // Weight of the period in the arclength; 0 as AUTO-07p does for periodic
+  // orbits (THL(11) = 0), so that steps are not limited near orbits of very
+  // long period.
+  double period_weight = 0.0;
+  // Stop when the period exceeds this, or this many times the first one.
+  double max_period = std::numeric_limits<double>::infinity();
+  double max_period_ratio = 100.0;
+  // Newton: max |change| / (1 + max |value|) for the nodes, period and
+  // parameter (AUTO-07p's EPSU and EPSL).
+  double newton_tolerance = 1e-9;
+  int newton_max_iterations = 10;
+  bool detect_bifurcations = true;
+  // Special points are located to this fraction of the step in arclength
+  // (AUTO-07p's EPSS).
+  double locate_tolerance = 1e-7;
+  // |mu| within this of 1 counts as neutral.
+  double multiplier_tolerance = 1e-6;
+  // Points located at these parameter values (type UZ).
+  std::vector<double> user_values;
+  bool IsValid(std::string* why) const;
+};
+
+enum class CycleTermination {
+  kRunning,
+  kParameterBound,
+  kMaxSteps,
+  kStepTooSmall,  // the corrector failed with the minimum step
+  kPeriodBound,   // the period grew beyond the bound (homoclinic orbit?)
+  kEquilibrium,   // the orbit shrank to a point (a Hopf point)
+};
+// "running", "parameter_bound", "max_steps", "step_too_small",
+// "period_bound", "reached_equilibrium"
+std::string ToString(CycleTermination t);
+
+struct CyclePoint {
+  PeriodicOrbit orbit;  // with its period
+  double parameter = 0.0;
+  OrbitMeasures measures;
+  FloquetMultipliers multipliers;
+  double parameter_rate = 0.0;  // d mu / ds: the parameter part of the tangent
+  double arclength = 0.0;
+  int step = 0;
+  CyclePointType type = CyclePointType::kRegular;
+  double period() const { return orbit.period; }
+  double Amplitude(int state) const { return measures.Amplitude(state); }
+};
+
+struct CycleBranch {
+  int parameter = -1;
+  std::string parameter_name;
+  OperatingPoint base;  // the other parameters and the inputs
+  std::string origin;   // how the branch started, in words
+  std::vector<CyclePoint> points;
+  std::vector<int> special;  // indices of LPC, PD, NS, BP and UZ points
+  CycleTermination termination = CycleTermination::kRunning;
+  std::string message;
+  int CountOf(CyclePointType type) const;
+};
+
+// How a branch begins (cycle_start.hpp makes these).
+struct CycleStart {
+  enum class Correction {
+    kHyperplane,      // Newton on the hyperplane through `guess` orthogonal to `direction`
+    kFixedParameter,  // Newton at the guess's parameter value
+    kNone,            // `guess` is a solution; `direction` is the tangent
+  };
+  CycleState guess;
+  CycleState direction;  // orients the first tangent
+  Correction correction = Correction::kHyperplane;
+  std::string origin;
+};
+
+class CycleContinuation {
+ public:
+  // Corrects the first orbit and starts the branch there. Throws InputError
+  // for invalid options and NumericalError when the first orbit does not
+  // converge.
+  CycleContinuation(ModelPtr model, const OperatingPoint& base, int parameter,
+                    const CycleStart& start, const CycleOptions& options);
+  ~CycleContinuation();
+  CycleContinuation(CycleContinuation&&) noexcept;
+
+  bool done() const;
+  // One step, with event location. No-op once done.
+  void Step();
+  const CycleBranch& branch() const;
+  CycleBranch TakeBranch();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// The batch call: iterate until done.
+CycleBranch ContinueCycles(ModelPtr model, const OperatingPoint& base, int parameter,
+                           const CycleStart& start, const CycleOptions& options);
+
+}  // namespace bifctl

@@ -1,0 +1,205 @@
+#include "bifctl/cli/cycle_runner.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "bifctl/cycles/cycle_start.hpp"
+#include "bifctl/io/cycle_json.hpp"
+#include "bifctl/io/cycle_text.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+
+void AddCycleOptions(CLI::App* cmd, CycleArgs* a) {
+  cmd->add_option("--ntst", a->ntst, "mesh intervals of the periodic orbits")
+      ->capture_default_str();
+  cmd->add_option("--ncol", a->ncol, "Gauss collocation points per interval (2..7)")
+      ->capture_default_str();
+  cmd->add_option("--adapt", a->adapt, "re-equidistribute the mesh every N steps (0: fixed)")
+      ->capture_default_str();
+  cmd->add_option("--cycle-ds", a->ds, "initial arclength step of the orbit branch")
+      ->capture_default_str();
+  cmd->add_option("--cycle-ds-min", a->ds_min, "minimum step")->capture_default_str();
+  cmd->add_option("--cycle-ds-max", a->ds_max, "maximum step")->capture_default_str();
+  cmd->add_option("--cycle-steps", a->max_steps, "maximum steps per orbit branch")
+      ->capture_default_str();
+  cmd->add_option("--cycle-tol", a->tolerance, "Newton tolerance: relative change of the unknowns")
+      ->capture_default_str();
+  cmd->add_option("--locate-tol", a->locate_tolerance,
+                  "special points located to this fraction of the step (AUTO's EPSS)")
+      ->capture_default_str();
+  cmd->add_option("--period-weight", a->period_weight,
+                  "weight of the period in the arclength (AUTO's THL(11), default 0)")
+      ->capture_default_str();
+  cmd->add_option("--max-period-ratio", a->max_period_ratio,
+                  "stop when the period grows beyond this many times the first one")
+      ->capture_default_str();
+  cmd->add_option("--uz", a->user_values, "also output the orbits at these parameter values");
+  cmd->add_flag("--switch-pd", a->switch_doubling,
+                "at each period doubling, continue the doubled branch too");
+  cmd->add_option("--max-doublings", a->max_doublings, "depth of --switch-pd")
+      ->capture_default_str();
+  cmd->add_flag("--no-orbits", a->no_orbits, "leave the orbits out of the JSON");
+  cmd->add_flag("--no-cycle-detect", a->no_detect, "do not detect cycle bifurcations");
+  cmd->add_option("--cycle-every", a->every, "print every N-th orbit (default: about 30 rows)");
+}
+
+CycleOptions MakeCycleOptions(const CycleArgs& a, double from, double to) {
+  CycleOptions o;
+  o.ntst = a.ntst;
+  o.ncol = a.ncol;
+  o.adapt_every = a.adapt;
+  o.initial_step = a.ds;
+  o.min_step = a.ds_min;
+  o.max_step = a.ds_max;
+  o.max_steps = a.max_steps;
+  o.newton_tolerance = a.tolerance;
+  o.locate_tolerance = a.locate_tolerance;
+  o.period_weight = a.period_weight;
+  o.max_period_ratio = a.max_period_ratio;
+  o.detect_bifurcations = !a.no_detect;
+  o.parameter_min = std::min(from, to);
+  o.parameter_max = std::max(from, to);
+  o.direction = to >= from ? +1 : -1;
+  for (const auto& text : a.user_values) o.user_values.push_back(ParseOptionValue(text, "--uz"));
+  std::string why;
+  if (!o.IsValid(&why)) throw InputError(why);
+  return o;
+}
+
+namespace {
+
+// Runs one branch and, with --switch-pd, the doubled branches of its PD
+// points (breadth first), appending everything to the report.
+void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const CycleArgs& args,
+                     CycleOptions options, CycleReport* report) {
+  const ModelInfo& info = s.model->info();
+  struct Pending {
+    CycleStart start;
+    CycleOptions options;
+    int depth;
+  };
+  std::vector<Pending> queue{{std::move(start), options, 0}};
+  for (size_t q = 0; q < queue.size(); ++q) {
+    Pending job = queue[q];
+    CycleBranch branch;
+    try {
+      branch = ContinueCycles(s.model, s.at, parameter, job.start, job.options);
+    } catch (const NumericalError& e) {
+      report->text +=
+          fmt::format("\nPeriodic orbits from {}: not computed: {}\n", job.start.origin, e.what());
+      report->failed = true;
+      continue;
+    }
+    report->text += "\n" + FormatCycleBranch(info, branch, args.every);
+    if (branch.termination == CycleTermination::kStepTooSmall) report->failed = true;
+    if (args.switch_doubling && job.depth < args.max_doublings) {
+      for (int index : branch.special) {
+        if (branch.points[index].type != CyclePointType::kPeriodDoubling) continue;
+        CycleOptions doubled = job.options;
+        doubled.ntst = 2 * job.options.ntst;  // the doubled orbit keeps its resolution
+        try {
+          queue.push_back(
+              {StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled, job.depth + 1});
+        } catch (const NumericalError& e) {
+          report->text += fmt::format("  no switch at PD {} = {:.10g}: {}\n", branch.parameter_name,
+                                      branch.points[index].parameter, e.what());
+        }
+      }
+    }
+    if (args.with_json) report->json.push_back(ToJson(info, branch, !args.no_orbits));
+    report->branches.push_back(std::move(branch));
+  }
+}
+
+}  // namespace
+
+CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
+                                         const std::vector<HopfNormalForm>& hopf_points,
+                                         const std::vector<std::string>& labels,
+                                         const CycleArgs& args, double from, double to) {
+  CycleReport report;
+  const CycleOptions options = MakeCycleOptions(args, from, to);
+  for (size_t k = 0; k < hopf_points.size(); ++k) {
+    const HopfNormalForm& h = hopf_points[k];
+    CycleStart start = StartFromHopf(*s.model, h, options);
+    start.origin =
+        fmt::format("{} ({} = {:.10g}, {})", k < labels.size() ? labels[k] : "HB", h.parameter_name,
+                    h.mu_c, h.supercritical() ? "supercritical" : "subcritical");
+    Setup at_hopf = s;
+    at_hopf.at = h.point;
+    RunWithSwitches(at_hopf, parameter, std::move(start), args, options, &report);
+  }
+  return report;
+}
+
+CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std::string& path,
+                                        const CycleArgs& args, double from, double to) {
+  const ModelInfo& info = s.model->info();
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("--orbit {}: cannot read the file", path));
+  std::string line;
+  std::vector<std::string> header;
+  int line_number = 0;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      cell.erase(0, cell.find_first_not_of(" \t\r"));
+      cell.erase(cell.find_last_not_of(" \t\r") + 1);
+      cells.push_back(cell);
+    }
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    std::vector<double> values;
+    for (const auto& c : cells) {
+      try {
+        values.push_back(std::stod(c));
+      } catch (const std::exception&) {
+        throw InputError(SourceLocation{path, line_number, 0},
+                         fmt::format("'{}' is not a number", c));
+      }
+    }
+    if (values.size() != header.size())
+      throw InputError(SourceLocation{path, line_number, 0},
+                       fmt::format("{} values for {} columns", values.size(), header.size()));
+    rows.push_back(values);
+  }
+  if (header.empty() || (header[0] != "t" && header[0] != "time"))
+    throw InputError(
+        fmt::format("--orbit {}: the first column must be the time ('t' or 'time')", path));
+  const int n = info.state_count();
+  std::vector<int> column(n, -1);
+  for (size_t c = 1; c < header.size(); ++c) {
+    if (auto k = info.FindState(header[c])) column[*k] = static_cast<int>(c);
+  }
+  for (int k = 0; k < n; ++k) {
+    if (column[k] < 0)
+      throw InputError(
+          fmt::format("--orbit {}: no column for the state '{}'", path, info.states[k].name));
+  }
+  Eigen::VectorXd times(rows.size());
+  Eigen::MatrixXd states(n, rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    times[r] = rows[r][0];
+    for (int k = 0; k < n; ++k) states(k, r) = rows[r][column[k]];
+  }
+  const CycleOptions options = MakeCycleOptions(args, from, to);
+  const PeriodicOrbit orbit = OrbitFromTimeSeries(times, states, options.ntst, options.ncol);
+  CycleStart start = StartFromOrbit(s.at, parameter, orbit, options);
+  start.origin = fmt::format("the orbit in {} (period {:.8g}) at {} = {:.10g}", path, orbit.period,
+                             info.parameters[parameter].name, s.at.p[parameter]);
+  CycleReport report;
+  RunWithSwitches(s, parameter, std::move(start), args, options, &report);
+  return report;
+}
+
+}  // namespace bifctl

@@ -1,0 +1,137 @@
+// bifctl cycles MODEL --param NAME --to VALUE: periodic orbits by
+// collocation, from every Hopf point of the equilibrium branch between
+// --from and --to (or one of them: --hopf HB2, --at VALUE), or from a given
+// orbit (--orbit FILE.csv), with Floquet multipliers and cycle bifurcations.
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/cli/command.hpp"
+#include "bifctl/cli/common.hpp"
+#include "bifctl/cli/cycle_runner.hpp"
+#include "bifctl/io/cycle_json.hpp"
+#include "bifctl/io/json.hpp"
+#include "bifctl/io/text.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+namespace {
+
+using nlohmann::json;
+
+class CyclesCommand : public Command {
+ public:
+  CLI::App* Add(CLI::App& app) override {
+    CLI::App* cmd = app.add_subcommand(
+        "cycles",
+        "continue periodic orbits (collocation) from Hopf points or a given orbit, with "
+        "Floquet multipliers and cycle bifurcations (LPC, PD, NS, BP)");
+    AddCommonOptions(cmd, &args_, true);
+    AddBranchOptions(cmd, &branch_, true);
+    cmd->add_option("--hopf", hopf_label_,
+                    "start only from this Hopf point of the branch (HB1, HB2, ...)");
+    cmd->add_option("--at", at_, "start from the Hopf point refined near this parameter value");
+    cmd->add_option("--orbit", orbit_path_,
+                    "start from an orbit: CSV time series over one period (columns t, states)");
+    cmd->add_option("--normalise", normalise_, "state with r_k = 1 in the Hopf eigenvector");
+    AddCycleOptions(cmd, &cycles_);
+    return cmd;
+  }
+
+  int Run(std::ostream& out, std::ostream& err) override {
+    const Setup s = PrepareModel(args_);
+    const ModelInfo& info = s.model->info();
+    const int parameter = info.ParameterIndex(branch_.parameter);
+    const double from =
+        branch_.from.empty() ? s.at.p[parameter] : ParseOptionValue(branch_.from, "--from");
+    const double to = ParseOptionValue(branch_.to, "--to");
+    if (from == to) throw InputError("--from and --to must differ");
+    HopfOptions hopf_options;
+    hopf_options.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
+    const std::string model_text = FormatModel(*s.model);
+    out << model_text.substr(0, model_text.find('\n') + 1);
+    json j = {{"model", ToJson(info)}};
+
+    cycles_.with_json = !args_.json_path.empty();
+    CycleReport report;
+    if (!orbit_path_.empty()) {
+      Setup start = s;
+      start.at.p[parameter] = from;
+      report = ContinueCyclesFromOrbitFile(start, parameter, orbit_path_, cycles_, from, to);
+    } else {
+      std::vector<HopfNormalForm> hopf;
+      std::vector<std::string> labels;
+      if (!at_.empty()) {
+        OperatingPoint at = s.at;
+        at.p[parameter] = ParseOptionValue(at_, "--at");
+        hopf.push_back(ComputeHopfNormalForm(*s.model, at, parameter, hopf_options));
+        labels.push_back("HB1");
+      } else {
+        OperatingPoint start = s.at;
+        start.p[parameter] = from;
+        const Branch equilibria =
+            Continue(s.model, start, parameter, MakeContinuationOptions(branch_, from, to));
+        out << fmt::format("Equilibrium branch in {} from {} to {}: {} points; {}\n",
+                           branch_.parameter, from, to, equilibria.points.size(),
+                           equilibria.message);
+        j["equilibrium_branch"] = ToJson(info, equilibria);
+        int count = 0;
+        for (int index : equilibria.special) {
+          if (equilibria.points[index].type != PointType::kHopf) continue;
+          const std::string label = fmt::format("HB{}", ++count);
+          if (!hopf_label_.empty() && label != hopf_label_) continue;
+          try {
+            hopf.push_back(
+                ComputeHopfNormalForm(*s.model, equilibria.At(index), parameter, hopf_options));
+            labels.push_back(label);
+          } catch (const NumericalError& e) {
+            out << fmt::format("  {} at {} = {:.10g}: normal form not computed: {}\n", label,
+                               branch_.parameter, equilibria.points[index].parameter, e.what());
+          }
+        }
+        if (!hopf_label_.empty() && hopf.empty())
+          throw InputError(
+              fmt::format("--hopf {}: the branch has {} Hopf point(s)", hopf_label_, count));
+      }
+      json hopf_json = json::array();
+      for (size_t k = 0; k < hopf.size(); ++k) {
+        out << fmt::format("  {:<4} {} = {:.12g}  omega = {:.8g}  beta2 = {:.8g}  ({})\n",
+                           labels[k], hopf[k].parameter_name, hopf[k].mu_c, hopf[k].omega,
+                           hopf[k].beta2, hopf[k].Verdict());
+        json h = ToJson(info, hopf[k]);
+        h["label"] = labels[k];
+        hopf_json.push_back(h);
+      }
+      j["hopf_points"] = hopf_json;
+      if (hopf.empty()) {
+        out << fmt::format(
+            "No Hopf point between {} = {} and {}: no periodic orbits to "
+            "continue.\n",
+            branch_.parameter, from, to);
+      }
+      report = ContinueCyclesFromHopfPoints(s, parameter, hopf, labels, cycles_, from, to);
+    }
+    out << report.text;
+    j["cycle_branches"] = report.json;
+    WriteOutputs(args_, j, CycleBranchesToCsv(info, report.branches));
+    if (report.failed) {
+      err << "error: a branch of periodic orbits stopped early (see its message above); the "
+             "points computed so far are in the output\n";
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  CommonArgs args_;
+  BranchArgs branch_;
+  CycleArgs cycles_;
+  std::string hopf_label_, at_, orbit_path_, normalise_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeCyclesCommand() { return std::make_unique<CyclesCommand>(); }
+
+}  // namespace bifctl

@@ -1,0 +1,752 @@
+#include "bifctl/cycles/cycle_continuation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "bifctl/cycles/mesh_adaptation.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+
+std::string ToString(CycleTermination t) {
+  switch (t) {
+    case CycleTermination::kRunning:
+      return "running";
+    case CycleTermination::kParameterBound:
+      return "parameter_bound";
+    case CycleTermination::kMaxSteps:
+      return "max_steps";
+    case CycleTermination::kStepTooSmall:
+      return "step_too_small";
+    case CycleTermination::kPeriodBound:
+      return "period_bound";
+    case CycleTermination::kEquilibrium:
+      return "reached_equilibrium";
+  }
+  return "";
+}
+
+bool CycleOptions::IsValid(std::string* why) const {
+  auto fail = [&](std::string text) {
+    *why = std::move(text);
+    return false;
+  };
+  if (ntst < 2) return fail(fmt::format("NTST = {}: at least 2 mesh intervals are needed", ntst));
+  if (ncol < CollocationScheme::kMinColumns || ncol > CollocationScheme::kMaxColumns)
+    return fail(
+        fmt::format("NCOL = {}: the number of collocation points must lie between {} and {}", ncol,
+                    CollocationScheme::kMinColumns, CollocationScheme::kMaxColumns));
+  if (adapt_every < 0) return fail("the mesh adaptation interval must be >= 0");
+  if (!(min_step > 0)) return fail("the minimum step must be positive");
+  if (!(max_step >= min_step)) return fail("the maximum step must be at least the minimum step");
+  if (!(initial_step >= min_step && initial_step <= max_step))
+    return fail(
+        fmt::format("the initial step {} must lie between the minimum {} and maximum {} steps",
+                    initial_step, min_step, max_step));
+  if (max_steps < 1) return fail("the maximum number of steps must be >= 1");
+  if (!(parameter_min < parameter_max)) return fail("the parameter range is empty");
+  if (direction != 1 && direction != -1) return fail("the direction must be +1 or -1");
+  if (!(period_weight >= 0)) return fail("the period weight must be >= 0");
+  if (!(max_period > 0)) return fail("the period bound must be > 0");
+  if (!(max_period_ratio > 1)) return fail("the period growth bound must be > 1");
+  if (!(newton_tolerance > 0)) return fail("the Newton tolerance must be > 0");
+  if (newton_max_iterations < 2) return fail("the Newton iteration limit must be >= 2");
+  if (!(locate_tolerance > 0)) return fail("the location tolerance must be positive");
+  if (!(multiplier_tolerance > 0)) return fail("the multiplier tolerance must be positive");
+  return true;
+}
+
+int CycleBranch::CountOf(CyclePointType type) const {
+  int count = 0;
+  for (int i : special) count += points[i].type == type;
+  return count;
+}
+
+namespace {
+
+// Multiplier-based test functions are trusted while the trivial multiplier
+// is this accurate.
+constexpr double kTrivialMultiplierTrust = 1e-5;
+
+// What the continuation knows about a corrected point.
+struct PointData {
+  CycleState y;
+  // The orbit as computed (y.orbit, or the same solution before it was put
+  // on an adapted mesh).
+  PeriodicOrbit recorded_orbit;
+  // The phase row with reference y and the row <t, .> (empty when unknown);
+  // the solver that analysed the point holds the phase row as border 0.
+  Eigen::MatrixXd phase_row;
+  Eigen::MatrixXd tangent_row;
+  CycleState t;  // unit tangent in the weighted norm
+  FloquetMultipliers multipliers;
+  OrbitMeasures measures;
+  double psi_bp = 0.0, psi_pd = 0.0, psi_ns = 0.0;
+  bool multipliers_trusted() const { return multipliers.trivial_error < kTrivialMultiplierTrust; }
+};
+
+// A linear functional of (nodes, period, parameter) and its target value.
+struct LinearRow {
+  Eigen::MatrixXd nodes;
+  double period = 0.0;
+  double parameter = 0.0;
+  double target = 0.0;
+  double Value(const CycleState& y) const {
+    return Apply(nodes, y.orbit.nodes) + period * y.orbit.period + parameter * y.parameter;
+  }
+};
+
+struct Event {
+  CyclePointType type;
+  double a, b;
+  double psi_a, psi_b;
+  double value = 0.0;  // the user value (UZ)
+};
+
+double Sign(double v) { return v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0); }
+
+}  // namespace
+
+struct CycleContinuation::State {
+  State(ModelPtr model, const OperatingPoint& base, int parameter, const CycleOptions& o)
+      : options(o), system(std::move(model), base, parameter, o.ncol) {}
+
+  CycleOptions options;
+  CollocationSystem system;
+  CycleBranch branch;
+  PointData current;
+  // Factored at current.y with the corrector's rows (chord matrix).
+  CondensedSolver current_solver;
+  bool chord_valid = false;
+  CondensedSolver next_solver, scratch_solver, locate_solver;
+  Eigen::MatrixXd phase_row;  // phase condition with reference current.y
+  LinearRow arclength_row;    // <current.t, .>, target for step 0
+  double step = 0.0;
+  int steps = 0;
+  int steps_since_adapt = 0;
+  double first_period = 0.0;
+  bool skip_events_once = false;
+
+  double Weighted(const CycleState& a, const CycleState& b) const {
+    return system.InnerProduct(a.orbit, b.orbit) +
+           options.period_weight * a.orbit.period * b.orbit.period + a.parameter * b.parameter;
+  }
+
+  LinearRow RowAlong(const CycleState& t) const {
+    LinearRow row;
+    row.nodes = system.InnerProductRow(t.orbit);
+    row.period = options.period_weight * t.orbit.period;
+    row.parameter = t.parameter;
+    return row;
+  }
+
+  bool SetRows(CondensedSolver* solver, const Eigen::MatrixXd& phase, const LinearRow& row) const {
+    Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(2, 2);
+    extra(1, 0) = row.period;
+    extra(1, 1) = row.parameter;
+    return solver->SetBorders({phase, row.nodes}, extra);
+  }
+
+  bool Refactor(const CycleState& y, const Eigen::MatrixXd& phase, const LinearRow& row,
+                CondensedSolver* solver) const {
+    return system.FactorJacobian(y, solver) && SetRows(solver, phase, row);
+  }
+
+  // Newton-chord on collocation, periodicity, phase and `row`. `chord` is a
+  // factorization with these rows (or null: start with Newton). The matrix
+  // is refactored when the iteration contracts too slowly.
+  bool Correct(CycleState* y, const Eigen::MatrixXd& phase, const LinearRow& row,
+               const CondensedSolver* chord, int* iterations, double* contraction = nullptr,
+               int max_iterations = 0) {
+    if (contraction) *contraction = 0.0;
+    if (max_iterations <= 0) max_iterations = options.newton_max_iterations;
+    const CondensedSolver* solver = chord;
+    bool fresh = false;
+    if (!solver) {
+      if (!Refactor(*y, phase, row, &scratch_solver)) return false;
+      solver = &scratch_solver;
+      fresh = true;
+    }
+    Eigen::MatrixXd collocation, dnodes;
+    Eigen::VectorXd periodicity, dextra, border(2);
+    double previous = std::numeric_limits<double>::infinity();
+    for (int it = 0; it < max_iterations; ++it) {
+      if (!system.Residual(*y, &collocation, &periodicity)) return false;
+      border[0] = Apply(phase, y->orbit.nodes);
+      border[1] = row.Value(*y) - row.target;
+      bool solved = solver->Solve(-collocation, -periodicity, -border, &dnodes, &dextra);
+      if (!solved) {
+        if (fresh) return false;
+        if (!Refactor(*y, phase, row, &scratch_solver)) return false;
+        solver = &scratch_solver;
+        fresh = true;
+        solved = solver->Solve(-collocation, -periodicity, -border, &dnodes, &dextra);
+        if (!solved) return false;
+      }
+      y->orbit.nodes += dnodes;
+      y->orbit.period += dextra[0];
+      y->parameter += dextra[1];
+      if (iterations) *iterations = it + 1;
+      const double size =
+          std::max({dnodes.cwiseAbs().maxCoeff() / (1.0 + y->orbit.nodes.cwiseAbs().maxCoeff()),
+                    std::abs(dextra[0]) / (1.0 + std::abs(y->orbit.period)),
+                    std::abs(dextra[1]) / (1.0 + std::abs(y->parameter))});
+      if (!std::isfinite(size) || !(y->orbit.period > 0)) return false;
+      if (it == 1 && contraction) *contraction = size / previous;
+      if (size < options.newton_tolerance) return true;
+      // A refactorization costs about as much as seven chord iterations, so
+      // the chord matrix is kept while it contracts by at least 0.6.
+      if (it >= 1 && size > 0.6 * previous) {
+        // Slow contraction: a fresh Jacobian at this iterate.
+        if (fresh && size > previous) return false;  // Newton itself diverges
+        if (!Refactor(*y, phase, row, &scratch_solver)) return false;
+        solver = &scratch_solver;
+        fresh = true;
+      } else {
+        fresh = false;
+      }
+      previous = size;
+    }
+    return false;
+  }
+
+  // The unit tangent at y (solver factored at y), oriented by `reference`,
+  // with the phase row of y and the row <t, .>; leaves the solver with the
+  // phase row as border 0.
+  bool Tangent(const CycleState& y, const CycleState& reference, CondensedSolver* solver,
+               PointData* d) const {
+    d->phase_row = system.PhaseRow(y.orbit);
+    const LinearRow along = RowAlong(reference);
+    solver->SetBorderRow(0, d->phase_row);
+    solver->SetBorderRow(1, along.nodes);
+    Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(2, 2);
+    extra(1, 0) = along.period;
+    extra(1, 1) = along.parameter;
+    if (!solver->FinishBorders(extra)) return false;
+    const int n = system.dimension();
+    const Eigen::MatrixXd zero_collocation =
+        Eigen::MatrixXd::Zero(options.ncol * n, y.orbit.ntst());
+    Eigen::VectorXd border = Eigen::VectorXd::Zero(2);
+    border[1] = 1.0;
+    Eigen::MatrixXd tnodes;
+    Eigen::VectorXd textra;
+    if (!solver->Solve(zero_collocation, Eigen::VectorXd::Zero(n), border, &tnodes, &textra))
+      return false;
+    CycleState& t = d->t;
+    t.orbit = y.orbit;
+    t.orbit.nodes = std::move(tnodes);
+    t.orbit.period = textra[0];
+    t.parameter = textra[1];
+    d->tangent_row = system.InnerProductRow(t.orbit);
+    const double norm = std::sqrt(Apply(d->tangent_row, t.orbit.nodes) +
+                                  options.period_weight * t.orbit.period * t.orbit.period +
+                                  t.parameter * t.parameter);
+    if (!(norm > 0) || !std::isfinite(norm)) return false;
+    t.orbit.nodes /= norm;
+    t.orbit.period /= norm;
+    t.parameter /= norm;
+    d->tangent_row /= norm;
+    return true;
+  }
+
+  // Jacobian, tangent (oriented by `reference`), multipliers and measures at
+  // a corrected point; leaves `solver` factored at y with the tangent rows.
+  std::optional<PointData> Analyse(const CycleState& y, const CycleState& reference,
+                                   CondensedSolver* solver, bool with_tangent = true) const {
+    PointData d;
+    d.y = y;
+    d.recorded_orbit = y.orbit;
+    if (!system.FactorJacobian(y, solver)) return std::nullopt;
+    // The trivial eigenvector f(u(0)): at mesh points the collocation
+    // solution is superconvergent, so this is far more accurate than the
+    // polynomial's derivative there.
+    const Eigen::VectorXd phase_shift =
+        Rhs(system.model(), system.At(y.orbit.nodes.col(0), y.parameter));
+    d.multipliers = ComputeFloquetMultipliers(solver->monodromy_left(), solver->monodromy_right(),
+                                              options.multiplier_tolerance, &phase_shift);
+    d.measures = MeasureOrbit(y.orbit);
+    d.psi_bp = BranchPointTest(d.multipliers);
+    d.psi_pd = PeriodDoublingTest(d.multipliers);
+    d.psi_ns = NeimarkSackerTest(d.multipliers);
+    if (!with_tangent) {
+      d.t = reference;
+      return d;
+    }
+    if (!Tangent(y, reference, solver, &d)) return std::nullopt;
+    return d;
+  }
+
+  // Near a branch point the tangent at the new point is ill-conditioned
+  // (the Jacobian has two small singular values) and may turn onto the
+  // other branch. When it disagrees with the secant of the step just taken
+  // by more than about 35 degrees, the secant (put on the new point's mesh)
+  // is the direction instead.
+  void KeepDirection(PointData* next, CycleState secant, double length) const {
+    if (!(length > 0)) return;
+    secant.orbit.nodes /= length;
+    secant.orbit.period /= length;
+    secant.parameter /= length;
+    if (secant.orbit.mesh.size() != next->t.orbit.mesh.size() ||
+        secant.orbit.mesh != next->t.orbit.mesh)
+      secant = RemeshState(secant, next->t.orbit.mesh);
+    if (Weighted(secant, next->t) >= 0.8) return;
+    const double norm = std::sqrt(Weighted(secant, secant));
+    secant.orbit.nodes /= norm;
+    secant.orbit.period /= norm;
+    secant.parameter /= norm;
+    next->t = std::move(secant);
+    next->tangent_row = system.InnerProductRow(next->t.orbit);
+  }
+
+  // The corrector rows of a step from `current`, and the chord matrix.
+  void PrepareStep() {
+    const bool phase_known = current.phase_row.size() > 0;
+    if (phase_known) {
+      phase_row = current.phase_row;
+    } else {
+      phase_row = system.PhaseRow(current.y.orbit);
+      current_solver.SetBorderRow(0, phase_row);
+    }
+    if (current.tangent_row.size() > 0) {
+      arclength_row.nodes = current.tangent_row;
+      arclength_row.period = options.period_weight * current.t.orbit.period;
+      arclength_row.parameter = current.t.parameter;
+    } else {
+      arclength_row = RowAlong(current.t);
+    }
+    arclength_row.target = arclength_row.Value(current.y);
+    current_solver.SetBorderRow(1, arclength_row.nodes);
+    Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(2, 2);
+    extra(1, 0) = arclength_row.period;
+    extra(1, 1) = arclength_row.parameter;
+    chord_valid = current_solver.FinishBorders(extra);
+  }
+
+  // What a test function needs of a point: the corrected state only (the
+  // parameter), its multipliers, or also its tangent.
+  enum class Need { kState, kMultipliers, kTangent };
+  static Need NeedOf(CyclePointType type) {
+    switch (type) {
+      case CyclePointType::kUserValue:
+        return Need::kState;
+      case CyclePointType::kFold:
+        return Need::kTangent;
+      default:
+        return Need::kMultipliers;
+    }
+  }
+
+  // The corrected point at arclength sigma from the current one, analysed
+  // as far as `need` asks (everything by default).
+  std::optional<PointData> PointAt(double sigma, Need need = Need::kTangent,
+                                   const PointData* near = nullptr, double near_sigma = 0.0) {
+    // Predicted from the current point, or from a corrected point nearby.
+    CycleState y = near ? Combine(near->y, sigma - near_sigma, current.t)
+                        : Combine(current.y, sigma, current.t);
+    LinearRow row = arclength_row;
+    row.target += sigma;
+    const CycleState guess = y;
+    // Near a branch point (the system is singular there) the iteration
+    // converges only linearly: a larger budget than for a step.
+    const int budget = 3 * options.newton_max_iterations;
+    if (!Correct(&y, phase_row, row, chord_valid ? &current_solver : nullptr, nullptr, nullptr,
+                 budget)) {
+      // The chord iteration may contract too slowly here: Newton from the
+      // same guess.
+      y = guess;
+      if (!chord_valid || !Correct(&y, phase_row, row, nullptr, nullptr, nullptr, budget))
+        return std::nullopt;
+    }
+    if (need == Need::kState) {
+      PointData d;
+      d.y = y;
+      d.recorded_orbit = y.orbit;
+      return d;
+    }
+    return Analyse(y, current.t, &locate_solver, need == Need::kTangent);
+  }
+
+  double Psi(const Event& e, const PointData& d) const {
+    switch (e.type) {
+      case CyclePointType::kFold:
+        return d.t.parameter;
+      case CyclePointType::kBranchPoint:
+        return d.psi_bp;
+      case CyclePointType::kPeriodDoubling:
+        return d.psi_pd;
+      case CyclePointType::kNeimarkSacker:
+        return d.psi_ns;
+      case CyclePointType::kUserValue:
+        return d.y.parameter - e.value;
+      default:
+        return 0.0;
+    }
+  }
+
+  // Illinois regula falsi on [a, b] in arclength from the current point.
+  std::optional<std::pair<double, PointData>> Locate(Event e) {
+    double a = e.a, b = e.b, fa = e.psi_a, fb = e.psi_b;
+    int side = 0;
+    std::optional<PointData> best;
+    double best_sigma = 0.0;
+    const Need need = NeedOf(e.type);
+    // User points cost only a corrector each: located to rounding.
+    const double tolerance =
+        (e.type == CyclePointType::kUserValue ? 1e-12 : options.locate_tolerance) *
+        std::max(std::abs(e.b - e.a), 1e-300);
+    for (int it = 0; it < 60; ++it) {
+      double c = (fa == fb) ? 0.5 * (a + b) : b - fb * (b - a) / (fb - fa);
+      if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
+      auto d = best ? PointAt(c, need, &*best, best_sigma) : PointAt(c, need);
+      if (!d) {
+        c = 0.5 * (a + b);
+        d = PointAt(c, need);
+        // Right at a branch point the corrector may fail: keep the best
+        // iterate found so far.
+        if (!d) break;
+      }
+      const double fc = Psi(e, *d);
+      best = d;
+      best_sigma = c;
+      if (fc == 0.0) break;
+      if (e.type == CyclePointType::kUserValue &&
+          std::abs(fc) < 1e-14 * std::max(1.0, std::abs(e.value)))
+        break;
+      if (Sign(fc) == Sign(fa)) {
+        a = c;
+        fa = fc;
+        if (side == -1) fb *= 0.5;
+        side = -1;
+      } else {
+        b = c;
+        fb = fc;
+        if (side == +1) fa *= 0.5;
+        side = +1;
+      }
+      if (std::abs(b - a) < tolerance) break;
+    }
+    if (!best) return std::nullopt;
+    if (need != Need::kTangent) {
+      // The located point in full; exactly at a branch point the tangent is
+      // not defined, and the current one stands in.
+      auto full = Analyse(best->y, current.t, &locate_solver);
+      if (!full) full = Analyse(best->y, current.t, &locate_solver, false);
+      if (!full) return std::nullopt;
+      best = std::move(full);
+    }
+    return std::make_pair(best_sigma, *best);
+  }
+
+  std::vector<Event> DetectEvents(const PointData& next, double h) const {
+    std::vector<Event> events;
+    const PointData& prev = current;
+    for (double v : options.user_values) {
+      const double a = prev.y.parameter - v, b = next.y.parameter - v;
+      if (a != 0.0 && (Sign(a) != Sign(b)))
+        events.push_back({CyclePointType::kUserValue, 0, h, a, b, v});
+    }
+    if (!options.detect_bifurcations || skip_events_once) return events;
+    const bool fold = Sign(prev.t.parameter) != Sign(next.t.parameter);
+    if (fold) events.push_back({CyclePointType::kFold, 0, h, prev.t.parameter, next.t.parameter});
+    if (!prev.multipliers_trusted() || !next.multipliers_trusted()) return events;
+    if (!fold && Sign(prev.psi_bp) != Sign(next.psi_bp))
+      events.push_back({CyclePointType::kBranchPoint, 0, h, prev.psi_bp, next.psi_bp});
+    if (Sign(prev.psi_pd) != Sign(next.psi_pd))
+      events.push_back({CyclePointType::kPeriodDoubling, 0, h, prev.psi_pd, next.psi_pd});
+    if (Sign(prev.psi_ns) != Sign(next.psi_ns))
+      events.push_back({CyclePointType::kNeimarkSacker, 0, h, prev.psi_ns, next.psi_ns});
+    return events;
+  }
+
+  CyclePoint MakePoint(const PointData& d, CyclePointType type, double arclength) const {
+    CyclePoint p;
+    p.orbit = d.recorded_orbit;
+    p.parameter = d.y.parameter;
+    p.measures = d.measures;
+    p.multipliers = d.multipliers;
+    p.parameter_rate = d.t.parameter;
+    p.arclength = arclength;
+    p.step = steps;
+    p.type = type;
+    return p;
+  }
+
+  void Finish(CycleTermination t, std::string message) {
+    branch.termination = t;
+    branch.message = std::move(message);
+    if (branch.points.back().type == CyclePointType::kRegular)
+      branch.points.back().type = CyclePointType::kEnd;
+  }
+};
+
+CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base, int parameter,
+                                     const CycleStart& start, const CycleOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("cycle continuation options: " + why);
+  const ModelInfo& info = model->info();
+  if (parameter < 0 || parameter >= info.parameter_count())
+    throw InputError("cycle continuation parameter index out of range");
+  const int n = info.state_count();
+  if (start.guess.orbit.dimension() != n)
+    throw InputError(fmt::format("the starting orbit has {} components, the model {} states",
+                                 start.guess.orbit.dimension(), n));
+  if (start.guess.orbit.ncol != options.ncol)
+    throw InputError("the starting orbit's NCOL differs from the options'");
+  state_ = std::make_unique<State>(std::move(model), base, parameter, options);
+  State& s = *state_;
+  s.step = options.initial_step;
+  s.branch.parameter = parameter;
+  s.branch.parameter_name = info.parameters[parameter].name;
+  s.branch.base = base;
+  s.branch.origin = start.origin;
+
+  CycleState y = start.guess;
+  CycleState reference = start.direction;
+  std::optional<PointData> first;
+  switch (start.correction) {
+    case CycleStart::Correction::kHyperplane: {
+      const Eigen::MatrixXd phase = s.system.PhaseRow(y.orbit);
+      LinearRow row = s.RowAlong(reference);
+      row.target = row.Value(y);
+      if (!s.Correct(&y, phase, row, nullptr, nullptr))
+        throw NumericalError(
+            fmt::format("the first periodic orbit ({}) did not converge", start.origin));
+      first = s.Analyse(y, reference, &s.current_solver);
+      break;
+    }
+    case CycleStart::Correction::kFixedParameter: {
+      const Eigen::MatrixXd phase = s.system.PhaseRow(y.orbit);
+      LinearRow row;
+      row.nodes = Eigen::MatrixXd::Zero(n, y.orbit.node_count());
+      row.parameter = 1.0;
+      row.target = y.parameter;
+      if (!s.Correct(&y, phase, row, nullptr, nullptr))
+        throw NumericalError(
+            fmt::format("the given orbit did not converge to a periodic orbit at {} = {} ({})",
+                        s.branch.parameter_name, y.parameter, start.origin));
+      first = s.Analyse(y, reference, &s.current_solver);
+      break;
+    }
+    case CycleStart::Correction::kNone: {
+      const double norm = std::sqrt(s.Weighted(reference, reference));
+      reference.orbit.nodes /= norm;
+      reference.orbit.period /= norm;
+      reference.parameter /= norm;
+      first = s.Analyse(y, reference, &s.current_solver, false);
+      s.skip_events_once = true;
+      break;
+    }
+  }
+  if (!first)
+    throw NumericalError(fmt::format("the first periodic orbit ({}) is singular", start.origin));
+  s.current = std::move(*first);
+  s.first_period = s.current.y.orbit.period;
+  s.branch.points.push_back(s.MakePoint(s.current, CyclePointType::kStart, 0.0));
+  s.PrepareStep();
+  const double mu = s.current.y.parameter;
+  if (mu < options.parameter_min || mu > options.parameter_max) {
+    s.Finish(
+        CycleTermination::kParameterBound,
+        fmt::format("the first orbit lies outside the range: {} = {} is not in [{}, {}]",
+                    s.branch.parameter_name, mu, options.parameter_min, options.parameter_max));
+  }
+}
+
+CycleContinuation::~CycleContinuation() = default;
+CycleContinuation::CycleContinuation(CycleContinuation&&) noexcept = default;
+
+bool CycleContinuation::done() const {
+  return state_->branch.termination != CycleTermination::kRunning;
+}
+const CycleBranch& CycleContinuation::branch() const { return state_->branch; }
+CycleBranch CycleContinuation::TakeBranch() { return std::move(state_->branch); }
+
+void CycleContinuation::Step() {
+  State& s = *state_;
+  if (done()) return;
+  const CycleOptions& o = s.options;
+  CycleBranch& branch = s.branch;
+  if (s.steps >= o.max_steps) {
+    s.Finish(CycleTermination::kMaxSteps,
+             fmt::format("stopped after the maximum of {} steps", o.max_steps));
+    return;
+  }
+  // Every `adapt_every` steps the new point is put on a mesh that
+  // equidistributes its error before it is analysed, so that one
+  // factorization serves both the adaptation and the point.
+  const bool adapt = o.adapt_every > 0 && s.steps_since_adapt + 1 >= o.adapt_every;
+  // Predictor-corrector with step halving on failure.
+  std::optional<PointData> next;
+  int iterations = 0;
+  double contraction = 0.0;
+  double step_length = 0.0;
+  for (;;) {
+    CycleState y = Combine(s.current.y, s.step, s.current.t);
+    LinearRow row = s.arclength_row;
+    row.target += s.step;
+    bool converged = s.Correct(&y, s.phase_row, row, s.chord_valid ? &s.current_solver : nullptr,
+                               &iterations, &contraction);
+    if (converged && s.step > 2 * o.min_step) {
+      // A corrected point far off the tangent line (the corrector jumped to
+      // another branch near a branch point, or the branch turns sharply
+      // within the step) is rejected: a smaller step.
+      const CycleState secant = Combine(y, -1.0, s.current.y);
+      const double length = std::sqrt(s.Weighted(secant, secant));
+      converged = length > 0 && s.Weighted(secant, s.current.t) >= 0.9 * length;
+    }
+    if (converged) {
+      if (adapt) {
+        const Eigen::VectorXd mesh = EquidistributedMesh(y.orbit, o.ntst);
+        next = s.Analyse(RemeshState(y, mesh), RemeshState(s.current.t, mesh), &s.next_solver);
+        if (next) {
+          next->recorded_orbit = y.orbit;
+          next->measures = MeasureOrbit(y.orbit);
+        }
+      } else {
+        next = s.Analyse(y, s.current.t, &s.next_solver);
+      }
+      if (next) {
+        CycleState secant = Combine(y, -1.0, s.current.y);
+        step_length = std::sqrt(s.Weighted(secant, secant));
+        s.KeepDirection(&*next, std::move(secant), step_length);
+        break;
+      }
+    }
+    s.step *= 0.5;
+    if (s.step < o.min_step) {
+      s.Finish(CycleTermination::kStepTooSmall,
+               fmt::format("the corrector failed even with the minimum step {} (at {} = {}, "
+                           "period {}): the branch may end or turn sharply here",
+                           o.min_step, branch.parameter_name, s.current.y.parameter,
+                           s.current.y.orbit.period));
+      return;
+    }
+  }
+  ++s.steps;
+  s.steps_since_adapt = adapt ? 0 : s.steps_since_adapt + 1;
+  double h = s.step;
+
+  // Stop exactly on a parameter bound (Illinois regula falsi on the
+  // parameter); if that fails, the branch ends at the last point inside.
+  bool at_bound = false;
+  const double mu1 = next->y.parameter;
+  if (mu1 > o.parameter_max || mu1 < o.parameter_min) {
+    const double bound = mu1 > o.parameter_max ? o.parameter_max : o.parameter_min;
+    const double accuracy = 1e-12 * std::max(1.0, std::abs(bound));
+    double a = 0, b = h, fa = s.current.y.parameter - bound, fb = mu1 - bound;
+    int side = 0;
+    std::optional<PointData> hit;
+    for (int it = 0; it < 60 && Sign(fa) != Sign(fb); ++it) {
+      double c = (fa == fb) ? 0.5 * (a + b) : b - fb * (b - a) / (fb - fa);
+      if (!(c > a && c < b)) c = 0.5 * (a + b);
+      hit = hit ? s.PointAt(c, State::Need::kState, &*hit, h) : s.PointAt(c, State::Need::kState);
+      if (!hit) break;
+      const double fc = hit->y.parameter - bound;
+      h = c;
+      if (std::abs(fc) < accuracy) break;
+      if (Sign(fc) == Sign(fa)) {
+        a = c;
+        fa = fc;
+        if (side == -1) fb *= 0.5;
+        side = -1;
+      } else {
+        b = c;
+        fb = fc;
+        if (side == +1) fa *= 0.5;
+        side = +1;
+      }
+    }
+    if (hit && std::abs(hit->y.parameter - bound) < 1e3 * accuracy)
+      hit = s.Analyse(hit->y, s.current.t, &s.locate_solver);
+    else
+      hit.reset();
+    if (!hit) {
+      s.Finish(
+          CycleTermination::kParameterBound,
+          fmt::format("reached the end of the range, {} = {}: the last point inside is at "
+                      "{} = {:.10g} (the orbit exactly at the bound did not converge)",
+                      branch.parameter_name, bound, branch.parameter_name, s.current.y.parameter));
+      return;
+    }
+    next = std::move(hit);
+    std::swap(s.next_solver, s.locate_solver);
+    const CycleState delta = Combine(next->y, -1.0, s.current.y);
+    step_length = std::sqrt(s.Weighted(delta, delta));
+    at_bound = true;
+  }
+
+  // Events over this step, located and inserted in arclength order.
+  std::vector<std::pair<double, CyclePoint>> found;
+  const double s0 = branch.points.back().arclength;
+  for (const Event& e : s.DetectEvents(*next, h)) {
+    auto located = s.Locate(e);
+    if (!located) {
+      // Not even one corrected point inside the step: the event is
+      // reported at the end of the step, with its test-function value.
+      located = std::make_pair(h, *next);
+    }
+    const auto& [sigma, d] = *located;
+    if (e.type == CyclePointType::kNeimarkSacker && !HasUnitCirclePair(d.multipliers, 1e-4))
+      continue;  // a neutral saddle (real mu_i mu_j = 1), not a torus bifurcation
+    const CycleState delta = Combine(d.y, -1.0, s.current.y);
+    found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + std::sqrt(s.Weighted(delta, delta))));
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [sigma, point] : found) {
+    branch.special.push_back(static_cast<int>(branch.points.size()));
+    branch.points.push_back(std::move(point));
+  }
+  branch.points.push_back(s.MakePoint(*next, CyclePointType::kRegular, s0 + step_length));
+  s.current = std::move(*next);
+  std::swap(s.current_solver, s.next_solver);
+  s.skip_events_once = false;
+  s.PrepareStep();
+
+  const double period = s.current.y.orbit.period;
+  const double mu = s.current.y.parameter;
+  if (at_bound) {
+    s.Finish(CycleTermination::kParameterBound,
+             fmt::format("reached the end of the range, {} = {}", branch.parameter_name, mu));
+    return;
+  }
+  if (period > o.max_period || period > o.max_period_ratio * s.first_period) {
+    s.Finish(CycleTermination::kPeriodBound,
+             fmt::format("the period grew to {:.6g} ({:.3g} times the first orbit's) at {} = "
+                         "{:.10g}: the orbit probably approaches a homoclinic orbit or a "
+                         "saddle-node on the cycle",
+                         period, period / s.first_period, branch.parameter_name, mu));
+    return;
+  }
+  double amplitude = 0.0, size = 1.0;
+  for (int k = 0; k < s.current.measures.maximum.size(); ++k) {
+    amplitude = std::max(amplitude, s.current.measures.Amplitude(k));
+    size = std::max(
+        {size, std::abs(s.current.measures.maximum[k]), std::abs(s.current.measures.minimum[k])});
+  }
+  if (amplitude < 1e-7 * size) {
+    s.Finish(CycleTermination::kEquilibrium,
+             fmt::format("the orbit shrank to an equilibrium at {} = {:.10g} (amplitude {:.3g}): "
+                         "the branch ends at a Hopf point",
+                         branch.parameter_name, mu, amplitude));
+    return;
+  }
+  // Step adaptation: the chord iteration contracts by a factor that grows
+  // in proportion to the step; aim at 0.3 (quick, reliable convergence).
+  double factor = 2.0;
+  if (iterations > 1 && contraction > 0) factor = std::clamp(0.3 / contraction, 0.5, 2.0);
+  if (iterations >= o.newton_max_iterations - 2) factor = std::min(factor, 0.5);
+  s.step = std::clamp(s.step * factor, o.min_step, o.max_step);
+}
+
+CycleBranch ContinueCycles(ModelPtr model, const OperatingPoint& base, int parameter,
+                           const CycleStart& start, const CycleOptions& options) {
+  CycleContinuation c(std::move(model), base, parameter, start, options);
+  while (!c.done()) c.Step();
+  return c.TakeBranch();
+}
+
+}  // namespace bifctl

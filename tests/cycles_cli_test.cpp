@@ -1,0 +1,133 @@
+// `bifctl cycles` and `bifctl continue --cycles` end to end: exit codes,
+// the JSON (every point with its orbit) and the CSV summary, a start from a
+// CSV time series, and an explicit end when the period diverges.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;
+};
+
+Result Bifctl(const std::string& arguments) {
+  const std::string command = std::string(BIFCTL_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/bifctl_cycles_cli_" + name;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(CyclesCli, Hp115WingRockFromEveryHopfPoint) {
+  const std::string json = TempPath("hp115.json"), csv = TempPath("hp115.csv");
+  const Result r = Bifctl("cycles hp115 --param alpha --from 0.1 --to 0.6 --uz 0.2 --json " + json +
+                          " --csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("HB1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("BP   alpha = 0.1211111"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(json);
+  ASSERT_EQ(j["cycle_branches"].size(), 1u);
+  const auto& branch = j["cycle_branches"][0];
+  EXPECT_EQ(branch["termination"], "parameter_bound");
+  bool found = false;
+  for (const auto& p : branch["points"]) {
+    if (p["type"] != "UZ") continue;
+    found = true;
+    EXPECT_NEAR(p["parameter"].get<double>(), 0.2, 1e-12);
+    EXPECT_NEAR(p["period"].get<double>(), 2.6637459717, 1e-9);
+    EXPECT_NEAR(p["amplitude"]["beta"].get<double>(), 0.2525856, 1e-6);
+    EXPECT_EQ(p["stability"], "stable");
+    EXPECT_EQ(p["multipliers"].size(), 4u);
+    // The orbit on its mesh: NTST NCOL + 1 nodes for every state.
+    EXPECT_EQ(p["orbit"]["states"]["phi"].size(), 50u * 4 + 1);
+    EXPECT_EQ(p["orbit"]["mesh"].size(), 51u);
+  }
+  EXPECT_TRUE(found);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("branch,index,type,alpha,period,l2_norm,amplitude_beta", 0), 0u) << header;
+}
+
+TEST(CyclesCli, ContinueWithCyclesDoesBothInOneRun) {
+  const std::string json = TempPath("quintic.json"), csv = TempPath("quintic_cycles.csv");
+  const Result r = Bifctl("continue " + testing::SourcePath("models/hopf_quintic.toml") +
+                          " --param mu --from 0.3 --to -0.5 --cycles --no-orbits --cycles-csv " +
+                          csv + " --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("LPC  mu = -0.25"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(json);
+  ASSERT_EQ(j["cycle_branches"].size(), 1u);
+  EXPECT_FALSE(j["cycle_branches"][0]["points"][0].contains("orbit"));
+  std::ifstream in(csv);
+  EXPECT_TRUE(in.good());
+}
+
+TEST(CyclesCli, FromATimeSeriesFileEndsWhereThePeriodDiverges) {
+  // The circle theta' = omega - cos(theta) at omega = 2, samples of the
+  // exact solution.
+  const std::string model = TempPath("circle.toml"), orbit = TempPath("circle.csv"),
+                    json = TempPath("circle.json");
+  std::ofstream(model) << R"toml(
+[states]
+x = 1.0
+y = 0.0
+[parameters]
+omega = 2.0
+[definitions]
+rho = "sqrt(x^2 + y^2)"
+speed = "omega - x/rho"
+[equations]
+x = "x*(1 - rho^2) - y*speed"
+y = "y*(1 - rho^2) + x*speed"
+)toml";
+  {
+    std::ofstream out(orbit);
+    out << "t,y,x\n";
+    const double s = std::sqrt(3.0), k = std::sqrt(3.0), period = 2 * M_PI / s;
+    for (int q = 0; q <= 200; ++q) {
+      const double t = period * q / 200;
+      const double theta = 2 * std::atan2(std::sin(s * t / 2), k * std::cos(s * t / 2));
+      out << t << "," << std::sin(theta) << "," << std::cos(theta) << "\n";
+    }
+  }
+  const Result r = Bifctl("cycles " + model + " --param omega --from 2 --to 1 --orbit " + orbit +
+                          " --ntst 40 --max-period-ratio 20 --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("homoclinic"), std::string::npos) << r.output;
+  const nlohmann::json j = ReadJson(json);
+  const auto& branch = j["cycle_branches"][0];
+  EXPECT_EQ(branch["termination"], "period_bound");
+  EXPECT_GT(branch["points"].size(), 10u);
+  EXPECT_NEAR(branch["points"][0]["period"].get<double>(), 2 * M_PI / std::sqrt(3.0), 1e-8);
+  // Bad input: exit code 2 with the reason.
+  const Result bad = Bifctl("cycles " + model + " --param omega --from 2 --to 1 --orbit " + model);
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  const Result bad_ncol = Bifctl("cycles hp115 --param alpha --to 0.1 --ncol 9");
+  EXPECT_EQ(bad_ncol.exit_code, 2) << bad_ncol.output;
+  EXPECT_NE(bad_ncol.output.find("NCOL"), std::string::npos) << bad_ncol.output;
+}
+
+}  // namespace
+}  // namespace bifctl

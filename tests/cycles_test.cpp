@@ -1,0 +1,296 @@
+// Periodic-orbit continuation against closed forms: the subcritical Hopf
+// normal form with a quintic term (cycle radii, period, Floquet multipliers
+// down to 1e-13, the fold of cycles at mu = -1/4), a Neimark-Sacker point of
+// a product system, the convergence of the first orbits to the Hopf normal
+// form at the expected orders, a start from a time series and the explicit
+// end of a branch whose period grows without bound, and the HP115 wing-rock
+// orbit against direct time integration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+
+#include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/cycles/cycle_continuation.hpp"
+#include "bifctl/cycles/cycle_start.hpp"
+#include "bifctl/model/builtin.hpp"
+#include "bifctl/model/text_model.hpp"
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+using testing::DefaultsWith;
+using testing::ModelFromText;
+
+CycleBranch FromHopf(ModelPtr model, const OperatingPoint& near, int parameter,
+                     const CycleOptions& options) {
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, near, parameter);
+  return ContinueCycles(model, h.point, parameter, StartFromHopf(*model, h, options), options);
+}
+
+std::vector<const CyclePoint*> Points(const CycleBranch& b, CyclePointType type) {
+  std::vector<const CyclePoint*> out;
+  for (const auto& p : b.points)
+    if (p.type == type) out.push_back(&p);
+  return out;
+}
+
+TEST(CycleContinuation, QuinticHopfNormalFormMatchesTheClosedForm) {
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
+  CycleOptions o;
+  o.ntst = 30;
+  o.parameter_min = -0.6;
+  o.parameter_max = 0.6;
+  o.max_step = 0.1;
+  o.newton_tolerance = 1e-11;
+  o.user_values = {-0.2, -0.1, 0.5};
+  const CycleBranch b = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  ASSERT_EQ(b.termination, CycleTermination::kParameterBound) << b.message;
+  EXPECT_NEAR(b.points.back().parameter, 0.6, 1e-12);
+  // One fold of cycles, at mu = -1/4 with radius^2 = 1/2, and nothing else.
+  ASSERT_EQ(b.special.size(), 6u);
+  const auto folds = Points(b, CyclePointType::kFold);
+  ASSERT_EQ(folds.size(), 1u);
+  EXPECT_NEAR(folds[0]->parameter, -0.25, 1e-9);
+  EXPECT_NEAR(folds[0]->Amplitude(0), std::sqrt(0.5), 1e-8);
+  EXPECT_NEAR(folds[0]->period(), 2 * M_PI, 1e-9);
+  EXPECT_NEAR(std::abs(folds[0]->parameter_rate), 0.0, 1e-6);
+  // Every user point: radius^2 = (1 -+ sqrt(1 + 4 mu)) / 2 on the two sides
+  // of the fold, period 2 pi, the multiplier exp(2 pi (mu + 3 r^2 - 5 r^4)).
+  const auto user = Points(b, CyclePointType::kUserValue);
+  ASSERT_EQ(user.size(), 5u);  // -0.1, -0.2 (small), -0.2, -0.1, 0.5 (large)
+  for (size_t k = 0; k < user.size(); ++k) {
+    const CyclePoint& p = *user[k];
+    const double mu = p.parameter;
+    const bool small = k < 2;
+    const double r2 = 0.5 * (1.0 + (small ? -1.0 : 1.0) * std::sqrt(1.0 + 4.0 * mu));
+    SCOPED_TRACE(::testing::Message() << "mu = " << mu << (small ? " small" : " large"));
+    EXPECT_NEAR(p.Amplitude(0), std::sqrt(r2), 1e-9);
+    EXPECT_NEAR(p.Amplitude(1), std::sqrt(r2), 1e-9);
+    EXPECT_NEAR(p.measures.l2_norm, std::sqrt(r2), 1e-9);
+    EXPECT_NEAR(p.period(), 2 * M_PI, 1e-9);
+    const double expected = std::exp(2 * M_PI * (mu + 3 * r2 - 5 * r2 * r2));
+    const Eigen::VectorXcd mu_nontrivial = p.multipliers.Nontrivial();
+    ASSERT_EQ(mu_nontrivial.size(), 1);
+    EXPECT_NEAR(mu_nontrivial[0].real() / expected, 1.0, 1e-6) << expected;
+    EXPECT_LT(p.multipliers.trivial_error, 1e-9);
+    EXPECT_EQ(p.multipliers.stability, small ? Stability::kUnstable : Stability::kStable);
+  }
+  // The multiplier 1.2e-13 at mu = 0.5 comes out to 1e-6 relative (above;
+  // 6e-7 measured with NTST = 30: the discretisation error of its exponent).
+  EXPECT_LT(user.back()->multipliers.Nontrivial()[0].real(), 1e-12);
+}
+
+TEST(CycleContinuation, FindsTheNeimarkSackerPointOfAProductSystem) {
+  // A planar Hopf oscillator (radius sqrt(mu), period 2 pi) times a focus
+  // whose eigenvalues mu - 1 +- 2.3 i cross at mu = 1: the cycle's
+  // multipliers exp(2 pi (mu - 1 +- 2.3 i)) leave the unit circle there.
+  auto model = ModelFromText(R"toml(
+[states]
+x = 0.0
+y = 0.0
+z = 0.0
+w = 0.0
+[parameters]
+mu = 0.1
+[definitions]
+g = "mu - x^2 - y^2"
+[equations]
+x = "g*x - y"
+y = "x + g*y"
+z = "(mu - 1)*z - 2.3*w + 0.1*z*x^2"
+w = "2.3*z + (mu - 1)*w"
+)toml");
+  CycleOptions o;
+  o.ntst = 30;
+  o.parameter_max = 1.4;
+  o.max_step = 0.2;
+  o.newton_tolerance = 1e-11;
+  const CycleBranch b = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  ASSERT_EQ(b.termination, CycleTermination::kParameterBound) << b.message;
+  const auto ns = Points(b, CyclePointType::kNeimarkSacker);
+  ASSERT_EQ(ns.size(), 1u);
+  EXPECT_EQ(b.special.size(), 1u);
+  // With the coupling 0.1 z x^2 the crossing moves. By Liouville's formula
+  // the pair's |mu|^2 = exp(int_0^T trace) = exp(2 pi (2 (mu - 1) + 0.1
+  // <x^2>)) with <x^2> = mu / 2 on the circle of radius sqrt(mu): |mu| = 1
+  // at mu = 1 / 1.025 exactly.
+  const double mu_ns = 1.0 / 1.025;
+  EXPECT_NEAR(ns[0]->parameter, mu_ns, 1e-7);
+  const Eigen::VectorXcd m = ns[0]->multipliers.Nontrivial();
+  bool found = false;
+  for (int k = 0; k < m.size(); ++k) {
+    if (m[k].imag() > 0) {
+      EXPECT_NEAR(std::abs(m[k]), 1.0, 1e-7);
+      // The angle is near 2 pi 2.3 (mod 2 pi), not exactly: the coupling
+      // varies along the orbit.
+      EXPECT_NEAR(std::arg(m[k]), 2 * M_PI * 2.3 - 4 * M_PI, 5e-3);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+  // Stable before, unstable after.
+  EXPECT_EQ(b.points[b.special[0] - 1].multipliers.stability, Stability::kStable);
+  EXPECT_EQ(b.points.back().multipliers.unstable_count, 2);
+}
+
+// Error of the normal-form prediction at a distance delta from mu_c.
+struct PredictionError {
+  double amplitude, period;
+};
+
+TEST(CycleContinuation, FirstOrbitsApproachTheHopfNormalFormAtTheExpectedOrder) {
+  ModelPtr model = LoadModel("hp115");
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.27), 0);
+  const std::vector<double> deltas = {4e-3, 1e-3, 2.5e-4};
+  CycleOptions o;
+  o.initial_step = 1e-3;
+  o.max_step = 0.02;
+  o.newton_tolerance = 1e-12;
+  for (double d : deltas) o.user_values.push_back(h.mu_c - d);
+  o.parameter_min = h.mu_c - 5e-3;
+  const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  const auto user = Points(b, CyclePointType::kUserValue);
+  ASSERT_EQ(user.size(), deltas.size()) << b.message;
+  std::vector<PredictionError> errors;
+  for (const CyclePoint* p : user) {
+    errors.push_back({std::abs(p->Amplitude(0) / h.PredictedAmplitude(p->parameter, 0) - 1.0),
+                      std::abs(p->period() / h.PredictedPeriod(p->parameter) - 1.0)});
+  }
+  // The user points come in the order met, the smallest delta first;
+  // reversed, errors[k] belongs to deltas[k].
+  std::reverse(errors.begin(), errors.end());
+  for (size_t k = 0; k + 1 < errors.size(); ++k) {
+    // Amplitude: relative error O(mu - mu_c); period: O((mu - mu_c)^2).
+    const double amplitude_order =
+        std::log(errors[k].amplitude / errors[k + 1].amplitude) / std::log(4.0);
+    const double period_order = std::log(errors[k].period / errors[k + 1].period) / std::log(4.0);
+    EXPECT_NEAR(amplitude_order, 1.0, 0.1) << errors[k].amplitude << " " << errors[k + 1].amplitude;
+    EXPECT_NEAR(period_order, 2.0, 0.15) << errors[k].period << " " << errors[k + 1].period;
+  }
+  EXPECT_LT(errors.back().amplitude, 1e-3);
+  EXPECT_LT(errors.back().period, 1e-6);
+}
+
+}  // namespace
+}  // namespace bifctl
+
+namespace bifctl {
+namespace {
+
+// The unit circle with theta' = omega - cos(theta) (and r' = r (1 - r^2)):
+// period 2 pi / sqrt(omega^2 - 1), growing without bound as omega -> 1,
+// where a saddle-node appears on the circle.
+constexpr const char* kCircleModel = R"toml(
+[states]
+x = 1.0
+y = 0.0
+[parameters]
+omega = 2.0
+[definitions]
+rho = "sqrt(x^2 + y^2)"
+speed = "omega - x/rho"
+[equations]
+x = "x*(1 - rho^2) - y*speed"
+y = "y*(1 - rho^2) + x*speed"
+)toml";
+
+TEST(CycleContinuation, StartsFromATimeSeriesAndStopsWhereThePeriodDiverges) {
+  auto model = ModelFromText(kCircleModel);
+  // Samples of the exact solution theta(t) = 2 atan(tan(s t / 2) / k),
+  // s = sqrt(omega^2 - 1), k = sqrt((omega + 1)/(omega - 1)), over one
+  // period and a bit.
+  const double omega = 2.0, s = std::sqrt(omega * omega - 1), k = std::sqrt(3.0);
+  const double period = 2 * M_PI / s;
+  const int count = 300;
+  Eigen::VectorXd t(count);
+  Eigen::MatrixXd x(2, count);
+  for (int q = 0; q < count; ++q) {
+    t[q] = 1.2 * period * q / (count - 1);
+    const double theta = 2 * std::atan2(std::sin(s * t[q] / 2), k * std::cos(s * t[q] / 2));
+    x(0, q) = std::cos(theta);
+    x(1, q) = std::sin(theta);
+  }
+  CycleOptions o;
+  o.ntst = 40;
+  o.direction = -1;
+  o.parameter_min = 1.0;
+  o.parameter_max = 3.0;
+  o.max_step = 0.2;
+  o.newton_tolerance = 1e-10;
+  o.max_period_ratio = 20.0;
+  o.user_values = {1.5, 1.1};
+  const PeriodicOrbit orbit = OrbitFromTimeSeries(t, x, o.ntst, o.ncol);
+  const OperatingPoint at = DefaultsWith(*model, "omega", omega);
+  const CycleBranch b = ContinueCycles(model, at, 0, StartFromOrbit(at, 0, orbit, o), o);
+  EXPECT_NEAR(b.points.front().period(), period, 1e-8);
+  for (const auto* p : Points(b, CyclePointType::kUserValue)) {
+    const double w = p->parameter;
+    EXPECT_NEAR(p->period(), 2 * M_PI / std::sqrt(w * w - 1), 1e-7 * p->period()) << w;
+    EXPECT_NEAR(p->Amplitude(0), 1.0, 1e-7);
+  }
+  EXPECT_EQ(Points(b, CyclePointType::kUserValue).size(), 2u);
+  // The branch ends explicitly, keeping what it computed.
+  EXPECT_EQ(b.termination, CycleTermination::kPeriodBound) << b.message;
+  EXPECT_NE(b.message.find("homoclinic"), std::string::npos) << b.message;
+  EXPECT_GT(b.points.back().period(), 20 * period);
+  EXPECT_GT(b.points.size(), 10u);
+  EXPECT_EQ(b.points.back().type, CyclePointType::kEnd);
+}
+
+// Classical fourth-order Runge-Kutta: an independent check of a stable
+// orbit (the one a simulation settles on).
+TEST(CycleContinuation, TheStableWingRockOrbitIsWhereASimulationSettles) {
+  ModelPtr model = LoadModel("hp115");
+  OperatingPoint at = DefaultsWith(*model, "alpha", 0.2);
+  auto f = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd dx(4);
+    model->Evaluate(x.data(), at.p.data(), at.u.data(), dx.data());
+    return dx;
+  };
+  Eigen::VectorXd x(4);
+  x << 0.1, 0.0, 0.0, 0.0;  // near the (unstable) equilibrium
+  const double dt = 1.0 / 512;
+  auto step = [&](Eigen::VectorXd& y) {
+    const Eigen::VectorXd k1 = f(y), k2 = f(y + 0.5 * dt * k1), k3 = f(y + 0.5 * dt * k2),
+                          k4 = f(y + dt * k3);
+    y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  };
+  for (int q = 0; q < 300 * 512 * 3; ++q) step(x);  // ~300 periods of transient
+  // One more stretch: the period from upward zero crossings of beta, the
+  // extremes of beta from the samples (refined by a parabola).
+  std::vector<double> crossings;
+  double beta_max = -1e300;
+  double t = 0, previous = x[0];
+  std::vector<double> last3 = {x[0], x[0], x[0]};
+  for (int q = 0; q < 20 * 512 * 3; ++q) {
+    step(x);
+    t += dt;
+    if (previous < 0 && x[0] >= 0) crossings.push_back(t - dt * x[0] / (x[0] - previous));
+    previous = x[0];
+    last3 = {last3[1], last3[2], x[0]};
+    if (last3[1] > last3[0] && last3[1] >= last3[2]) {
+      const double a = 0.5 * (last3[0] - 2 * last3[1] + last3[2]);
+      const double b = 0.5 * (last3[2] - last3[0]);
+      beta_max = std::max(beta_max, last3[1] - b * b / (4 * a));
+    }
+  }
+  ASSERT_GE(crossings.size(), 10u);
+  const double simulated_period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.27), 0);
+  CycleOptions o;
+  o.parameter_min = 0.19;
+  o.newton_tolerance = 1e-11;
+  o.user_values = {0.2};
+  const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  const auto user = Points(b, CyclePointType::kUserValue);
+  ASSERT_EQ(user.size(), 1u);
+  EXPECT_EQ(user[0]->multipliers.stability, Stability::kStable);
+  EXPECT_NEAR(user[0]->period(), simulated_period, 1e-7);
+  EXPECT_NEAR(user[0]->measures.maximum[0], beta_max, 1e-6);
+}
+
+}  // namespace
+}  // namespace bifctl
