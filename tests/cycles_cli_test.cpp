@@ -15,20 +15,8 @@
 namespace bifctl {
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
-
-Result Bifctl(const std::string& arguments) {
-  const std::string command = std::string(BIFCTL_BINARY) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using Result = testing::CommandResult;
+constexpr auto Bifctl = testing::RunBifctl;
 
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/bifctl_cycles_cli_" + name;

@@ -1,6 +1,11 @@
 // Helpers shared by the tests: models from inline text, paths.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "bifctl/model/derivatives.hpp"
@@ -21,6 +26,29 @@ inline OperatingPoint DefaultsWith(const Model& model, const std::string& name, 
   OperatingPoint at = OperatingPoint::Defaults(model);
   at.p[model.info().ParameterIndex(name)] = value;
   return at;
+}
+
+// The `bifctl` executable run as a user runs it.
+struct CommandResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+inline CommandResult RunBifctl(const std::string& arguments) {
+  const std::string command = std::string(BIFCTL_BINARY) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace bifctl::testing

@@ -16,22 +16,6 @@ namespace bifctl {
 
 namespace {
 
-// Edit distance, for "did you mean" suggestions.
-int Distance(const std::string& a, const std::string& b) {
-  std::vector<int> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // Reads one model file; every error names file, line, column.
 class Loader {
  public:
@@ -323,7 +307,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
     std::string suggestion;
     int best = 3;
     for (const auto& [known, kind] : kinds_) {
-      const int d = Distance(name, known);
+      const int d = EditDistance(name, known);
       if (d < best) {
         best = d;
         suggestion = known;

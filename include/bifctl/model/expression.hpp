@@ -46,6 +46,9 @@ bool IsReservedName(std::string_view name);
 // A valid identifier: letter or '_' then letters, digits, '_'.
 bool IsIdentifier(std::string_view name);
 
+// Levenshtein distance, for "did you mean" suggestions.
+int EditDistance(std::string_view a, std::string_view b);
+
 // Back to text (fully parenthesised where needed), for messages and `info`.
 std::string ToString(const Expression& e);
 
