@@ -4,17 +4,19 @@
 // a product system, the convergence of the first orbits to the Hopf normal
 // form at the expected orders, a start from a time series and the explicit
 // end of a branch whose period grows without bound, and the HP115 wing-rock
-// orbit against direct time integration.
+// orbits against direct time integration (simulate/).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 
 #include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/continuation/equilibrium.hpp"
 #include "bifctl/cycles/cycle_continuation.hpp"
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/model/builtin.hpp"
 #include "bifctl/model/text_model.hpp"
+#include "bifctl/simulate/periodic_orbit.hpp"
 #include "test_support.hpp"
 
 namespace bifctl {
@@ -239,57 +241,40 @@ TEST(CycleContinuation, StartsFromATimeSeriesAndStopsWhereThePeriodDiverges) {
   EXPECT_EQ(b.points.back().type, CyclePointType::kEnd);
 }
 
-// Classical fourth-order Runge-Kutta: an independent check of a stable
-// orbit (the one a simulation settles on).
+// The stable wing-rock orbits computed by collocation are the ones a
+// simulation (simulate/, Dormand-Prince with dense output) settles on from a
+// small perturbation of the unstable equilibrium: same period, same extremes
+// of every state, at several angles of attack below the Hopf point.
 TEST(CycleContinuation, TheStableWingRockOrbitIsWhereASimulationSettles) {
   ModelPtr model = LoadModel("hp115");
-  OperatingPoint at = DefaultsWith(*model, "alpha", 0.2);
-  auto f = [&](const Eigen::VectorXd& x) {
-    Eigen::VectorXd dx(4);
-    model->Evaluate(x.data(), at.p.data(), at.u.data(), dx.data());
-    return dx;
-  };
-  Eigen::VectorXd x(4);
-  x << 0.1, 0.0, 0.0, 0.0;  // near the (unstable) equilibrium
-  const double dt = 1.0 / 512;
-  auto step = [&](Eigen::VectorXd& y) {
-    const Eigen::VectorXd k1 = f(y), k2 = f(y + 0.5 * dt * k1), k3 = f(y + 0.5 * dt * k2),
-                          k4 = f(y + dt * k3);
-    y += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-  };
-  for (int q = 0; q < 300 * 512 * 3; ++q) step(x);  // ~300 periods of transient
-  // One more stretch: the period from upward zero crossings of beta, the
-  // extremes of beta from the samples (refined by a parabola).
-  std::vector<double> crossings;
-  double beta_max = -1e300;
-  double t = 0, previous = x[0];
-  std::vector<double> last3 = {x[0], x[0], x[0]};
-  for (int q = 0; q < 20 * 512 * 3; ++q) {
-    step(x);
-    t += dt;
-    if (previous < 0 && x[0] >= 0) crossings.push_back(t - dt * x[0] / (x[0] - previous));
-    previous = x[0];
-    last3 = {last3[1], last3[2], x[0]};
-    if (last3[1] > last3[0] && last3[1] >= last3[2]) {
-      const double a = 0.5 * (last3[0] - 2 * last3[1] + last3[2]);
-      const double b = 0.5 * (last3[2] - last3[0]);
-      beta_max = std::max(beta_max, last3[1] - b * b / (4 * a));
-    }
-  }
-  ASSERT_GE(crossings.size(), 10u);
-  const double simulated_period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
-
   const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.27), 0);
   CycleOptions o;
-  o.parameter_min = 0.19;
+  o.parameter_min = 0.15;
   o.newton_tolerance = 1e-11;
-  o.user_values = {0.2};
+  o.user_values = {0.27, 0.25, 0.2, 0.16};
   const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
   const auto user = Points(b, CyclePointType::kUserValue);
-  ASSERT_EQ(user.size(), 1u);
-  EXPECT_EQ(user[0]->multipliers.stability, Stability::kStable);
-  EXPECT_NEAR(user[0]->period(), simulated_period, 1e-7);
-  EXPECT_NEAR(user[0]->measures.maximum[0], beta_max, 1e-6);
+  ASSERT_EQ(user.size(), 4u);
+
+  SimulationOptions simulation;
+  simulation.t_end = 20000;
+  simulation.integrator.relative_tolerance = 1e-11;
+  simulation.integrator.absolute_tolerance = 1e-13;
+  simulation.steady_state.window = 30;
+  simulation.steady_state.orbit_tolerance = 1e-8;
+  for (const CyclePoint* point : user) {
+    SCOPED_TRACE(point->parameter);
+    EXPECT_EQ(point->multipliers.stability, Stability::kStable);
+    OperatingPoint start = DefaultsWith(*model, "alpha", point->parameter);
+    start.x = SolveEquilibrium(*model, start).point.x;
+    start.x[0] += 0.01;  // a small sideslip perturbation
+    const SimulatedOrbit settled = SimulatePeriodicOrbit(model, start, simulation, 400);
+    EXPECT_NEAR(settled.period / point->period(), 1.0, 1e-8);
+    for (int i = 0; i < 4; ++i) {
+      EXPECT_NEAR(settled.maximum[i] / point->measures.maximum[i], 1.0, 1e-6) << i;
+      EXPECT_NEAR(settled.minimum[i] / point->measures.minimum[i], 1.0, 1e-6) << i;
+    }
+  }
 }
 
 }  // namespace
