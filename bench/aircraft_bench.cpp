@@ -3,6 +3,8 @@
 // equilibrium continuation of 500 points.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include "bifctl/aircraft/f16.hpp"
 #include "bifctl/continuation/continuation.hpp"
 #include "bifctl/model/builtin.hpp"
@@ -23,6 +25,23 @@ void BM_F16FullRhs(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_F16FullRhs);
+
+// The same 8-state model built from models/f16.aircraft.toml: the cost of
+// describing the aircraft as data (expression program plus tables).
+void BM_F16FileFlightRhsCubic(benchmark::State& state) {
+  // The source tree from this file's path (CMake compiles it by absolute path).
+  const std::filesystem::path file =
+      std::filesystem::path(__FILE__).parent_path().parent_path() / "models/f16.aircraft.toml";
+  const ModelPtr model = LoadModel(file.string());
+  const OperatingPoint at = OperatingPoint::Defaults(*model);
+  Eigen::VectorXd f(8);
+  for (auto _ : state) {
+    model->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_F16FileFlightRhsCubic);
 
 void BM_F16FlightRhsCubic(benchmark::State& state) {
   const ModelPtr model = LoadModel("f16_flight");

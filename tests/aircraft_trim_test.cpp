@@ -39,10 +39,41 @@ TEST(Trim, LevelFlightIsAnEquilibriumOfTheAircraft) {
   EXPECT_NEAR(e.point.x[i.StateIndex("theta")], e.point.x[i.StateIndex("alpha")], 1e-12);
   EXPECT_NEAR(e.point.x[i.StateIndex("beta")], 0.0, 1e-9);
   EXPECT_NEAR(e.point.x[i.StateIndex("aileron")], 0.0, 1e-9);
-  // Sea level, 502 ft/s, xcg 0.35 (Stevens & Lewis' first trim case).
-  EXPECT_NEAR(e.point.x[i.StateIndex("alpha")] * 180 / M_PI, 2.1148, 1e-3);
+  // Reference: Stevens, Lewis & Johnson, Aircraft Control and Simulation,
+  // 3rd ed. (Wiley 2015), Table 3.6-3, first column "nominal": wings-level
+  // trim at 502 ft/s, sea level, xcg = 0.35, gamma = 0, book (linear) tables:
+  // alpha 0.03691 rad, throttle 0.1385, elevator -0.7588 deg. shared/data/f16
+  // does not contain the trim tables; its README points to two transcriptions,
+  // of which AlexS12/FlightMechanicsSimulator.jl test/f16/trimmer.jl
+  // ("page 195 table 3.6-3") was read to confirm these numbers and the
+  // conditions (altitude 0, xcg 0.35, gamma 0, no turn). Our 2.11484 deg is
+  // 0.0369109 rad.
+  EXPECT_NEAR(e.point.x[i.StateIndex("alpha")], 0.03691, 5e-5);
   EXPECT_NEAR(e.point.x[i.StateIndex("throttle")], 0.1385, 1e-4);
-  EXPECT_NEAR(e.point.x[i.StateIndex("elevator")] * 180 / M_PI, -0.7588, 1e-3);
+  EXPECT_NEAR(e.point.x[i.StateIndex("elevator")] * 180 / M_PI, -0.7588, 2e-4);
+}
+
+TEST(Trim, LevelFlightMatchesTheBookAtOtherCentreOfMassPositions) {
+  REQUIRE_F16_DATA();
+  // Table 3.6-3, second and third columns (same source as above): 502 ft/s,
+  // sea level, xcg = 0.30 and 0.38.
+  struct BookCase {
+    double xcg, alpha, throttle, elevator_deg;
+  };
+  for (const BookCase& book :
+       {BookCase{0.30, 0.03936, 0.1485, -1.931}, BookCase{0.38, 0.03544, 0.1325, -0.05590}}) {
+    const auto trim = std::make_shared<TrimModel>(Flight(Interpolation::kLinear), TrimOptions{});
+    const ModelInfo& i = trim->info();
+    OperatingPoint at = OperatingPoint::Defaults(*trim);
+    at.p[i.ParameterIndex("V")] = 502.0;
+    at.p[i.ParameterIndex("xcg")] = book.xcg;
+    const EquilibriumResult e = SolveEquilibrium(*trim, at);
+    ASSERT_TRUE(e.converged()) << e.message;
+    EXPECT_NEAR(e.point.x[i.StateIndex("alpha")], book.alpha, 5e-5) << book.xcg;
+    EXPECT_NEAR(e.point.x[i.StateIndex("throttle")], book.throttle, 1e-4) << book.xcg;
+    EXPECT_NEAR(e.point.x[i.StateIndex("elevator")] * 180 / M_PI, book.elevator_deg, 5e-4)
+        << book.xcg;
+  }
 }
 
 TEST(Trim, ClimbAndCoordinatedTurnSatisfyTheirKinematics) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "bifctl/aircraft/aircraft_file.hpp"
 #include "bifctl/aircraft/f16.hpp"
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
@@ -149,6 +150,8 @@ ModelPtr LoadModel(const std::string& name_or_path) {
                                                        "model (built-in: {})",
                                                        names));
   }
+  // Aircraft files (docs/aircraft-files.md) are TOML too, with an [aircraft] table.
+  if (IsAircraftFile(name_or_path)) return AircraftModel::LoadFile(name_or_path);
   return TextModel::LoadFile(name_or_path);
 }
 

@@ -40,7 +40,8 @@ std::vector<std::string> BuiltinModelNames();
 // nullopt. Closed-loop models derived from a built-in model start from it.
 std::optional<std::string> BuiltinModelText(const std::string& name);
 
-// A built-in name ("hp115", "lorenz", "brusselator") or a model file path.
+// A built-in name ("hp115", "lorenz", "brusselator", the F-16 forms), a model file
+// path or an aircraft file path (aircraft/aircraft_file.hpp).
 // InputError when neither.
 ModelPtr LoadModel(const std::string& name_or_path);
 
