@@ -1,6 +1,7 @@
 // Time integration against closed-form solutions, for every method; time
 // histories at the requested samples (dense output); breakpoints of signals;
 // divergence and NaN reported with the time and state.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,6 +81,30 @@ TEST(Simulate, LinearSystemFixedStepRungeKuttaIsFourthOrder) {
   const double e2 = (fine.x_final - LinearSolution(10)).cwiseAbs().maxCoeff();
   EXPECT_LT(e1, 1e-8);
   EXPECT_NEAR(e1 / e2, 16.0, 1.0);  // halving the step: 2^4
+}
+
+// The fixed-step method keeps small states in fixed-size arrays and larger
+// ones in vectors: both give the classical fourth-order result. x_i' =
+// -x_i / i for i = 1..N, exact x_i = exp(-t / i); one step of RK4 multiplies
+// by the degree-4 Taylor polynomial of exp(-h / i).
+TEST(Simulate, FixedStepRungeKuttaOnSmallAndLargeSystems) {
+  for (int count : {3, 16, 17, 24}) {
+    std::string text = "[states]\n";
+    for (int i = 1; i <= count; ++i) text += fmt::format("x{} = 1.0\n", i);
+    text += "[equations]\n";
+    for (int i = 1; i <= count; ++i) text += fmt::format("x{} = \"-x{}/{}\"\n", i, i, i);
+    SimulationOptions o = Options(IntegrationMethod::kRungeKutta4, 2);
+    o.integrator.fixed_step = 0.1;
+    const SimulationResult r = Simulate(ProblemFromText(text), o);
+    ASSERT_EQ(r.termination, SimulationTermination::kReachedEnd) << r.message;
+    EXPECT_EQ(r.stats.accepted_steps, 20);
+    for (int i = 1; i <= count; ++i) {
+      const double z = -0.1 / i;
+      const double factor = 1 + z + z * z / 2 + z * z * z / 6 + z * z * z * z / 24;
+      EXPECT_NEAR(r.x_final[i - 1], std::pow(factor, 20), 1e-14) << count << " " << i;
+      EXPECT_NEAR(r.x_final[i - 1], std::exp(-2.0 / i), 3e-7) << count << " " << i;
+    }
+  }
 }
 
 // x1' = -1000 x1, x2' = -x2: the Rosenbrock method is not limited by

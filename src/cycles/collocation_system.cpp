@@ -85,6 +85,8 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
   }
   OperatingPoint at = At(Eigen::VectorXd::Zero(n), y.parameter);
   Eigen::VectorXd f(n);
+  Eigen::MatrixXd J(n, n + 1);
+  thread_local JacobianWorkspace workspace;
   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis =
       scheme_.basis;
   const double T = o.period;
@@ -99,8 +101,8 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
     const int cols = static_cast<int>(block.cols());
     for (int k = 0; k < m; ++k) {
       Combination(nodes, basis.row(k).data(), m + 1, n, at.x.data());
-      model_->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
-      const Eigen::MatrixXd J = ExtendedJacobian(*model_, at, parameter_);
+      workspace.Evaluate(*model_, at.x.data(), at.p.data(), at.u.data(), parameter_, f.data(),
+                         J.data());
       finite = finite && f.allFinite() && J.allFinite();
       for (int q = 0; q < n; ++q) {
         double* row = block.data() + static_cast<size_t>(k * n + q) * cols;

@@ -73,18 +73,20 @@ void Hp115Model::Rhs(const T* x, const T* p, const T* u, T* f) const {
   const T lr = 0.006 + 0.54 * alpha;
   const T nr = -0.351 - 0.089 * alpha;
   const T beta3 = beta * beta * beta;
-  const T ps = roll * s / V, rs = yaw * s / V;
+  // Divisions are the slow operations here: one per quotient that does not
+  // depend on the state.
+  const T s_over_V = s / V;
+  const T ps = roll * s_over_V, rs = yaw * s_over_V;
   const T Cy = y1 * beta + y3 * beta3 + yp * ps;  // yr = 0
   const T Cl = l1 * beta + l3 * beta3 + lp * ps + lr * rs + u[0];
   const T Cn = n1 * beta + n3 * beta3 + np * ps + nr * rs + u[1];
   const T qSs = qbar_factor * rho * V * V * S * s;
-  const T L = qSs * Cl, N = qSs * Cn;
-  const T inertia_det = Ix * Iz - Ixz * Ixz;
+  const T moment_scale = qSs / (Ix * Iz - Ixz * Ixz);
   const T ca = cos(alpha), sa = sin(alpha);
   f[0] = sa * roll - ca * yaw + g * ca / V * phi + qbar_factor * rho * S * V / m * Cy;
-  f[1] = (Iz * L + Ixz * N) / inertia_det;
-  f[2] = (Ix * N + Ixz * L) / inertia_det;
-  f[3] = roll + tan(alpha) * yaw;
+  f[1] = (Iz * Cl + Ixz * Cn) * moment_scale;
+  f[2] = (Ix * Cn + Ixz * Cl) * moment_scale;
+  f[3] = roll + sa / ca * yaw;  // tan(alpha) without a third trigonometric call
 }
 
 ModelInfo LorenzModel::Info() {

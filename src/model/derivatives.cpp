@@ -108,6 +108,25 @@ Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, i
   return J;
 }
 
+void JacobianWorkspace::Evaluate(const Model& model, const double* x, const double* p,
+                                 const double* u, int parameter, double* rhs, double* jacobian) {
+  const ModelInfo& info = model.info();
+  const int n = info.state_count(), np = info.parameter_count(), nu = info.input_count();
+  x_.resize(n), p_.resize(np), u_.resize(nu), f_.resize(n);
+  for (int i = 0; i < n; ++i) x_[i] = Dual(x[i]);
+  for (int i = 0; i < np; ++i) p_[i] = Dual(p[i]);
+  for (int i = 0; i < nu; ++i) u_[i] = Dual(u[i]);
+  const int columns = parameter >= 0 ? n + 1 : n;
+  for (int j = 0; j < columns; ++j) {
+    Dual& seeded = j < n ? x_[j] : p_[parameter];
+    seeded[1] = 1.0;
+    model.Evaluate(x_.data(), p_.data(), u_.data(), f_.data());
+    seeded[1] = 0.0;
+    for (int i = 0; i < n; ++i) jacobian[static_cast<size_t>(j) * n + i] = f_[i][1];
+  }
+  for (int i = 0; i < n; ++i) rhs[i] = f_[i][0];
+}
+
 Eigen::MatrixXd StateJacobian(const Model& model, const OperatingPoint& at) {
   return ExtendedJacobian(model, at, -1);
 }

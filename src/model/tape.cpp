@@ -171,26 +171,61 @@ int32_t TapeBuilder::Compile(const Expression& e, const SymbolResolver& resolve)
   throw ExpressionError(e.offset, e.length, "internal: cannot compile");
 }
 
+namespace {
+
+// Calls f(slot) for each operand slot of an instruction.
+template <class F>
+void ForEachOperand(const Instruction& in, F&& f) {
+  if (in.op <= OpCode::kInput) return;
+  f(in.a);
+  if (in.b >= 0) f(in.b);
+  if (in.c >= 0) f(in.c);
+}
+
+// A sum or difference with a product used nowhere else becomes one fused
+// instruction (one dispatch instead of two; the product is then dead). The
+// arithmetic is the same: a rounded product, then a rounded sum.
+void FuseMultiplyAdd(std::vector<Instruction>& code, const std::vector<int32_t>& results) {
+  std::vector<int> uses(code.size(), 0);
+  for (int32_t r : results) ++uses[r];
+  for (const Instruction& in : code) ForEachOperand(in, [&](int32_t s) { ++uses[s]; });
+  auto single_product = [&](int32_t s) { return code[s].op == OpCode::kMul && uses[s] == 1; };
+  for (Instruction& in : code) {
+    if (in.op != OpCode::kAdd && in.op != OpCode::kSub) continue;
+    const bool add = in.op == OpCode::kAdd;
+    if (single_product(in.a)) {
+      const Instruction product = code[in.a];
+      --uses[in.a];
+      in = {add ? OpCode::kMulAdd : OpCode::kMulSub, product.a, product.b, 0, 0.0, in.b};
+    } else if (single_product(in.b)) {
+      const Instruction product = code[in.b];
+      --uses[in.b];
+      in = {add ? OpCode::kMulAdd : OpCode::kSubMul, product.a, product.b, 0, 0.0, in.a};
+    }
+  }
+}
+
+}  // namespace
+
 Tape TapeBuilder::Finish() {
+  FuseMultiplyAdd(tape_.code_, tape_.results_);
   // Stable partition: instructions that depend on no state or input first.
   const auto& code = tape_.code_;
   const int n = static_cast<int>(code.size());
   // Only instructions that a result depends on are kept (folding leaves
-  // unused constants behind).
+  // unused constants behind, fusion unused products).
   std::vector<char> live(n, 0);
   for (int32_t r : tape_.results_) live[r] = 1;
   for (int i = n - 1; i >= 0; --i) {
-    if (!live[i] || code[i].op <= OpCode::kInput) continue;
-    live[code[i].a] = 1;
-    if (code[i].b >= 0) live[code[i].b] = 1;
+    if (live[i]) ForEachOperand(code[i], [&](int32_t s) { live[s] = 1; });
   }
   std::vector<char> varying(n, 0);
   for (int i = 0; i < n; ++i) {
     const Instruction& in = code[i];
     if (in.op == OpCode::kState || in.op == OpCode::kInput) {
       varying[i] = 1;
-    } else if (in.op > OpCode::kInput) {
-      varying[i] = varying[in.a] || (in.b >= 0 && varying[in.b]);
+    } else {
+      ForEachOperand(in, [&](int32_t s) { varying[i] = varying[i] || varying[s]; });
     }
   }
   std::vector<int32_t> new_index(n);
@@ -208,6 +243,7 @@ Tape TapeBuilder::Finish() {
     if (in.op > OpCode::kInput) {
       in.a = new_index[in.a];
       if (in.b >= 0) in.b = new_index[in.b];
+      if (in.c >= 0) in.c = new_index[in.c];
     }
   }
   for (auto& r : tape_.results_) r = new_index[r];

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
 #include <limits>
@@ -305,24 +306,36 @@ class RosenbrockStepper final : public Stepper {
   UblasVector dfdt_;
 };
 
+template <class Vector>
+struct FixedSize : std::integral_constant<int, 0> {};
+template <size_t N>
+struct FixedSize<std::array<double, N>> : std::integral_constant<int, static_cast<int>(N)> {};
+
+// Classical fourth-order Runge-Kutta with a fixed step, the state held in
+// `Vector` (std::vector for any size, std::array for the small sizes).
+template <class Vector>
 class RungeKutta4Stepper final : public Stepper {
  public:
   RungeKutta4Stepper(RightHandSide* rhs, const IntegratorOptions& o) : Stepper(rhs, o) {
-    x_new_.resize(n_);
+    if constexpr (kFixedSize == 0) {
+      x_in_.resize(n_), f_in_.resize(n_), x_out_.resize(n_);
+    }
   }
   StepStatus Step(double t_limit) override {
-    auto system = [this](const State& x, State& f, double t) {
+    auto system = [this](const Vector& x, Vector& f, double t) {
       rhs_->Evaluate(x.data(), t, f.data());
     };
     const double h = options_.fixed_step;
     // A last step shorter than 1e-9 h is merged into this one.
     const bool last = t_ + h * (1 + 1e-9) >= t_limit;
     const double dt = last ? t_limit - t_ : h;
-    stepper_.do_step(system, x_, f_, t_, x_new_, dt);
+    Copy(x_.data(), x_in_.data());
+    Copy(f_.data(), f_in_.data());
+    stepper_.do_step(system, x_in_, f_in_, t_, x_out_, dt);
     t_old_ = t_;
     t_ = last ? t_limit : t_ + dt;
-    std::swap(x_old_, x_), std::swap(x_, x_new_);
-    std::swap(f_old_, f_);
+    std::swap(x_old_, x_), std::swap(f_old_, f_);
+    Copy(x_out_.data(), x_.data());
     rhs_->Evaluate(x_.data(), t_, f_.data());
     if (!AllFinite(x_.data(), n_) || !AllFinite(f_.data(), n_)) return StepStatus::kNonFinite;
     return StepStatus::kAccepted;
@@ -339,9 +352,34 @@ class RungeKutta4Stepper final : public Stepper {
   }
 
  private:
-  odeint::runge_kutta4<State> stepper_;
-  State x_new_;
+  // With a compile-time size the copy is a few moves, not a call.
+  void Copy(const double* from, double* to) const {
+    if constexpr (kFixedSize > 0) {
+      for (int i = 0; i < kFixedSize; ++i) to[i] = from[i];
+    } else {
+      std::copy_n(from, n_, to);
+    }
+  }
+  static constexpr int kFixedSize = FixedSize<Vector>::value;
+  odeint::runge_kutta4<Vector> stepper_;
+  Vector x_in_{}, f_in_{}, x_out_{};
 };
+
+// Up to this many states the fixed-step method works on std::array, whose
+// stage loops odeint unrolls: for HP115 (4 states) that is a third of the
+// cost of a step.
+constexpr int kFixedSizeStates = 16;
+
+template <int N>
+std::unique_ptr<Stepper> MakeRungeKutta4(RightHandSide* rhs, const IntegratorOptions& o) {
+  if constexpr (N > kFixedSizeStates) {
+    return std::make_unique<RungeKutta4Stepper<State>>(rhs, o);
+  } else {
+    if (rhs->state_count() == N)
+      return std::make_unique<RungeKutta4Stepper<std::array<double, N>>>(rhs, o);
+    return MakeRungeKutta4<N + 1>(rhs, o);
+  }
+}
 
 std::unique_ptr<Stepper> MakeStepper(RightHandSide* rhs, const IntegratorOptions& o,
                                      bool time_dependent) {
@@ -351,7 +389,7 @@ std::unique_ptr<Stepper> MakeStepper(RightHandSide* rhs, const IntegratorOptions
     case IntegrationMethod::kRosenbrock:
       return std::make_unique<RosenbrockStepper>(rhs, o, time_dependent);
     case IntegrationMethod::kRungeKutta4:
-      return std::make_unique<RungeKutta4Stepper>(rhs, o);
+      return MakeRungeKutta4<1>(rhs, o);
   }
   return nullptr;
 }

@@ -35,6 +35,18 @@ Eigen::VectorXd Rhs(const Model& model, const OperatingPoint& at);
 Eigen::MatrixXd StateJacobian(const Model& model, const OperatingPoint& at);
 // [f_x f_p(index)], n x (n + 1): the Jacobian of the continuation problem.
 Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, int parameter);
+// The same for inner loops (collocation): f and [f_x f_p(index)] written
+// into the caller's storage, f at `rhs` (n) and the Jacobian column-major
+// at `jacobian` (n x (n + 1), or n x n for index < 0), with work space that
+// is reused between calls, so nothing is allocated.
+class JacobianWorkspace {
+ public:
+  void Evaluate(const Model& model, const double* x, const double* p, const double* u,
+                int parameter, double* rhs, double* jacobian);
+
+ private:
+  std::vector<Dual> x_, p_, u_, f_;
+};
 // df/dp_index.
 Eigen::VectorXd ParameterDerivative(const Model& model, const OperatingPoint& at, int parameter);
 // f_u, n x m.

@@ -44,6 +44,10 @@ enum class OpCode : uint8_t {
   kAtan2,
   kMin,
   kMax,
+  // Fused forms made by TapeBuilder::Finish from a product used only once:
+  kMulAdd,  // a * b + c
+  kMulSub,  // a * b - c
+  kSubMul,  // c - a * b
 };
 
 struct Instruction {
@@ -52,6 +56,7 @@ struct Instruction {
   int32_t b = -1;
   int32_t integer = 0;
   double value = 0.0;
+  int32_t c = -1;  // third operand of the fused forms
 };
 
 class Tape {
@@ -216,6 +221,15 @@ void Tape::Run(const T* x, const T* p, const T* u, T* s, int begin) const {
         } else {
           s[i] = max(s[in.a], s[in.b]);
         }
+        break;
+      case OpCode::kMulAdd:
+        s[i] = s[in.a] * s[in.b] + s[in.c];
+        break;
+      case OpCode::kMulSub:
+        s[i] = s[in.a] * s[in.b] - s[in.c];
+        break;
+      case OpCode::kSubMul:
+        s[i] = s[in.c] - s[in.a] * s[in.b];
         break;
     }
   }
