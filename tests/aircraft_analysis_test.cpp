@@ -58,14 +58,16 @@ TEST(F16Analysis, ElevatorBranchFromLowAlphaToFortyFiveDegrees) {
   for (const BranchPoint& p : branch.points) highest = std::max(highest, p.x[alpha]);
   EXPECT_GT(highest, 45.0 * kDeg);
 
-  // The folds and Hopf points of docs/aircraft.md, in branch order. (With
-  // this step the core also reports a phugoid Hopf point near 38.8 deg that
-  // a smaller step misses; it is not asserted.)
+  // The folds and Hopf points of docs/aircraft.md, in branch order: all the
+  // special points of the branch, the same whatever the step (the slow pair
+  // at 16.9 deg forms just after the fold and crosses within the same step,
+  // found by looking at the halves of the step).
   const ExpectedPoint expected[] = {
       {PointType::kFold, -0.007968337, 4.4353},  {PointType::kFold, -0.012027819, 8.5136},
-      {PointType::kFold, 0.018794817, 16.7615},  {PointType::kHopf, 0.014027504, 19.1977},
-      {PointType::kHopf, 0.000170466, 22.4109},  {PointType::kFold, -0.002912131, 24.0682},
-      {PointType::kFold, 0.025031343, 30.6412},  {PointType::kHopf, 0.024283943, 31.3254},
+      {PointType::kFold, 0.018794817, 16.7615},  {PointType::kHopf, 0.018767001, 16.9401},
+      {PointType::kHopf, 0.014027504, 19.1977},  {PointType::kHopf, 0.000170466, 22.4109},
+      {PointType::kFold, -0.002912131, 24.0682}, {PointType::kFold, 0.025031343, 30.6412},
+      {PointType::kHopf, 0.024283943, 31.3254},  {PointType::kHopf, -0.033337076, 38.8159},
       {PointType::kHopf, -0.034076907, 39.1897}, {PointType::kFold, -0.034128622, 39.3137},
       {PointType::kHopf, 0.047709623, 43.4013},  {PointType::kBranchPoint, 0.206872351, 45.3876}};
   size_t next = 0;
@@ -80,6 +82,7 @@ TEST(F16Analysis, ElevatorBranchFromLowAlphaToFortyFiveDegrees) {
       ++next;
     }
   }
+  EXPECT_EQ(branch.special.size(), std::size(expected));
   ASSERT_EQ(next, std::size(expected))
       << "missing the point at elevator "
       << expected[std::min(next, std::size(expected) - 1)].elevator;
@@ -90,16 +93,16 @@ TEST(F16Analysis, ElevatorBranchFromLowAlphaToFortyFiveDegrees) {
   HopfOptions on_beta;
   on_beta.normalise_component = beta;
   const HopfNormalForm wing_rock =
-      ComputeHopfNormalForm(*aircraft, branch.At(found[8]), elevator, on_beta);
+      ComputeHopfNormalForm(*aircraft, branch.At(found[10]), elevator, on_beta);
   EXPECT_NEAR(wing_rock.mu_c, -0.034076907, 1e-8);
   EXPECT_NEAR(wing_rock.omega, 1.67923, 1e-4);
   EXPECT_NEAR(wing_rock.beta2, 66.365, 0.05);
   EXPECT_GT(std::abs(wing_rock.r[info.StateIndex("p")]), 1.0);  // roll-dominated motion
   const HopfNormalForm upper =
-      ComputeHopfNormalForm(*aircraft, branch.At(found[10]), elevator, on_beta);
+      ComputeHopfNormalForm(*aircraft, branch.At(found[12]), elevator, on_beta);
   EXPECT_NEAR(upper.omega, 1.77234, 1e-4);
   EXPECT_NEAR(upper.beta2, 7.947, 0.01);
-  const HopfNormalForm phugoid = ComputeHopfNormalForm(*aircraft, branch.At(found[3]), elevator);
+  const HopfNormalForm phugoid = ComputeHopfNormalForm(*aircraft, branch.At(found[4]), elevator);
   EXPECT_NEAR(phugoid.omega, 0.181795, 1e-5);
   // Longitudinal: the sideslip component is only the engine's gyroscopic
   // coupling (h x omega turns pitch rate into a yawing moment).

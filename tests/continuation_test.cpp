@@ -164,6 +164,34 @@ y2 = "3*x2 + (1.001 - mu)*y2 - y2^3"
               4.0, 0.1);  // frequencies 1 and 3 (each at its own point)
 }
 
+// Two stable real eigenvalues mu -+ sqrt(k (mu0 - mu)) collide at mu0 =
+// -0.001 and the pair mu +- i sqrt(k (mu - mu0)) crosses the axis at mu = 0,
+// all within one step: at the ends of the step the pair is real at one end
+// only, and the step's halves are looked at until it is complex at both.
+TEST(Continuation, PairFormedAndCrossingWithinOneStepIsFound) {
+  auto model = ModelFromText(R"toml(
+[states]
+x = 0.0
+y = 0.0
+[parameters]
+mu = -0.05
+k = 0.01
+mu0 = -0.001
+[equations]
+x = "mu*x + y - x^3"
+y = "k*(mu0 - mu)*x + mu*y - y^3"
+)toml");
+  ContinuationOptions o = Range(-0.05, 0.05);
+  o.initial_step = o.max_step = 0.1;
+  const Branch b = Continue(model, DefaultsWith(*model, "mu", -0.05), 0, o);
+  EXPECT_LE(b.points.size(), 5u);  // the step did span both events
+  const auto hopf = Special(b, PointType::kHopf);
+  ASSERT_EQ(hopf.size(), 1u);
+  EXPECT_NEAR(hopf[0]->parameter, 0.0, 1e-10);
+  EXPECT_NEAR(std::abs(hopf[0]->eigenvalues[0].imag()), std::sqrt(0.01 * 0.001), 1e-9);
+  EXPECT_EQ(b.special.size(), 1u);  // no fold or branch point: the collision is not one
+}
+
 // Real eigenvalues +-1 at mu = 0 (sum zero): the bialternate-product test
 // of other tools vanishes there, but it is a neutral saddle, not a Hopf point.
 TEST(Continuation, NeutralSaddleIsNotAHopfPoint) {

@@ -307,33 +307,48 @@ struct Continuation::State {
     return std::make_pair(best_sigma, *best);
   }
 
-  // Sign changes of the test functions over the step current -> next.
-  std::vector<Event> DetectEvents(const PointData& next, double h) const {
-    std::vector<Event> events;
-    if (!options.detect_bifurcations) return events;
-    const PointData& prev = current;
-    if ((prev.t[n] > 0) != (next.t[n] > 0))
-      events.push_back({PointType::kFold, 0, h, prev.t[n], next.t[n], {}, {}});
-    if ((prev.bordered_det > 0) != (next.bordered_det > 0))
-      events.push_back(
-          {PointType::kBranchPoint, 0, h, prev.bordered_det, next.bordered_det, {}, {}});
-    const std::vector<int> match = Match(prev, next, h);
-    const double tol0 = FrequencyTolerance(prev), tol1 = FrequencyTolerance(next);
+  // Hopf events on [a, b] (arclength from the current point), from the
+  // spectra at both ends. A pair that is complex at one end only and whose
+  // real part has the other sign at the other end formed or split within
+  // the interval, perhaps after crossing the axis as a pair (next to a fold,
+  // say): the halves are examined instead, down to 1/1024 of the interval.
+  void HopfEvents(const PointData& pa, double a, const PointData& pb, double b, int depth,
+                  std::vector<Event>* events) const {
+    constexpr int kMaxDepth = 10;
+    const double h = b - a;
+    const std::vector<int> match = Match(pa, pb, h);
+    const double tol0 = FrequencyTolerance(pa), tol1 = FrequencyTolerance(pb);
+    if (depth < kMaxDepth) {
+      for (int k = 0; k < n; ++k) {
+        const int j = match[k];
+        if (j < 0) continue;
+        const auto l0 = pa.spectrum.eigenvalues[k];
+        const auto l1 = pb.spectrum.eigenvalues[j];
+        const bool complex0 = std::abs(l0.imag()) > tol0, complex1 = std::abs(l1.imag()) > tol1;
+        if (complex0 == complex1 || (l0.real() > 0) == (l1.real() > 0)) continue;
+        const double m = 0.5 * (a + b);
+        auto mid = PointAt(m);
+        if (!mid) break;
+        HopfEvents(pa, a, *mid, m, depth + 1, events);
+        HopfEvents(*mid, m, pb, b, depth + 1, events);
+        return;
+      }
+    }
     for (int k = 0; k < n; ++k) {
       const int j = match[k];
       if (j < 0) continue;
-      const auto l0 = prev.spectrum.eigenvalues[k];
-      const auto l1 = next.spectrum.eigenvalues[j];
+      const auto l0 = pa.spectrum.eigenvalues[k];
+      const auto l1 = pb.spectrum.eigenvalues[j];
       if (!(l0.imag() > tol0 && l1.imag() > tol1)) continue;
       const double v0 = l0.real(), v1 = l1.real();
       if ((v0 > 0) != (v1 > 0)) {
-        events.push_back({PointType::kHopf, 0, h, v0, v1, l0, l1});
+        events->push_back({PointType::kHopf, a, b, v0, v1, l0, l1});
         continue;
       }
       // Same sign at both ends: does the cubic Hermite interpolant of Re
       // lambda (values and exact slopes) dip across zero in between?
-      const double d0 = prev.eigenvalue_rate[k].real() * h;
-      const double d1 = next.eigenvalue_rate[j].real() * h;
+      const double d0 = pa.eigenvalue_rate[k].real() * h;
+      const double d1 = pb.eigenvalue_rate[j].real() * h;
       // H(s) = h00 v0 + h10 d0 + h01 v1 + h11 d1 on s in [0, 1]; find the
       // extremum from H'(s) = 0 (a quadratic).
       const double qa = 6 * v0 + 3 * d0 - 6 * v1 + 3 * d1;
@@ -356,16 +371,30 @@ struct Continuation::State {
                              (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * d1;
         if ((value > 0) == (v0 > 0)) continue;
         // Confirm on the branch itself before reporting two crossings.
-        auto mid = PointAt(s * h);
+        const double m = a + s * h;
+        auto mid = PointAt(m);
         if (!mid) continue;
         std::complex<double> lm = l0 + s * (l1 - l0);
         const double vm = Psi(PointType::kHopf, *mid, &lm);
         if ((vm > 0) == (v0 > 0)) continue;
-        events.push_back({PointType::kHopf, 0, s * h, v0, vm, l0, lm});
-        events.push_back({PointType::kHopf, s * h, h, vm, v1, lm, l1});
+        events->push_back({PointType::kHopf, a, m, v0, vm, l0, lm});
+        events->push_back({PointType::kHopf, m, b, vm, v1, lm, l1});
         break;
       }
     }
+  }
+
+  // Sign changes of the test functions over the step current -> next.
+  std::vector<Event> DetectEvents(const PointData& next, double h) const {
+    std::vector<Event> events;
+    if (!options.detect_bifurcations) return events;
+    const PointData& prev = current;
+    if ((prev.t[n] > 0) != (next.t[n] > 0))
+      events.push_back({PointType::kFold, 0, h, prev.t[n], next.t[n], {}, {}});
+    if ((prev.bordered_det > 0) != (next.bordered_det > 0))
+      events.push_back(
+          {PointType::kBranchPoint, 0, h, prev.bordered_det, next.bordered_det, {}, {}});
+    HopfEvents(prev, 0.0, next, h, 0, &events);
     return events;
   }
 };
