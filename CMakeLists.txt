@@ -53,6 +53,35 @@ endforeach()
 file(WRITE ${BIFCTL_GENERATED}/f16_data.inc.tmp "${BIFCTL_F16_TEXT}")
 configure_file(${BIFCTL_GENERATED}/f16_data.inc.tmp ${BIFCTL_GENERATED}/f16_data.inc COPYONLY)
 
+# The charting library of the HTML reports (plotly.js from the npm registry,
+# installed into web/node_modules by `npm ci --prefix web`, which
+# scripts/bootstrap.sh runs), compiled into the binary so that the reports
+# open offline.
+# The cartesian bundle (scatter, heatmap, ...): a third of the full bundle's
+# size, and pages open twice as fast.
+set(BIFCTL_PLOTLY_JS "" CACHE FILEPATH "plotly.js bundle embedded into the HTML reports (default: web/node_modules)")
+set(plotly_js ${BIFCTL_PLOTLY_JS})
+if(NOT plotly_js)
+  set(plotly_js ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/plotly.js-cartesian-dist-min/plotly-cartesian.min.js)
+endif()
+if(NOT EXISTS ${plotly_js})
+  message(FATAL_ERROR "${plotly_js} not found: the HTML reports embed it. Install it with "
+                      "`npm ci --prefix ${CMAKE_CURRENT_SOURCE_DIR}/web` (bash scripts/bootstrap.sh "
+                      "main does this), or point -DBIFCTL_PLOTLY_JS=... at a plotly.js bundle.")
+endif()
+get_filename_component(plotly_dir ${plotly_js} DIRECTORY)
+set(BIFCTL_PLOTLY_VERSION "unknown")
+if(EXISTS ${plotly_dir}/package.json)
+  file(READ ${plotly_dir}/package.json plotly_package)
+  string(JSON BIFCTL_PLOTLY_VERSION ERROR_VARIABLE plotly_json_error GET "${plotly_package}" version)
+endif()
+add_custom_command(
+  OUTPUT ${BIFCTL_GENERATED}/plotly_js.cpp
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${plotly_js} -DOUTPUT=${BIFCTL_GENERATED}/plotly_js.cpp
+          -DVERSION=${BIFCTL_PLOTLY_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedPlotly.cmake
+  DEPENDS ${plotly_js} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedPlotly.cmake
+  COMMENT "Embedding plotly.js ${BIFCTL_PLOTLY_VERSION} for the HTML reports")
+
 file(GLOB_RECURSE BIFCTL_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
 # Developers may leave out modules under construction, e.g. -DBIFCTL_SKIP_MODULES=cycles.
@@ -60,7 +89,7 @@ set(BIFCTL_SKIP_MODULES "" CACHE STRING "src/ subfolders to leave out of the bui
 foreach(module ${BIFCTL_SKIP_MODULES})
   list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/${module}/.*")
 endforeach()
-add_library(bifctl_lib ${BIFCTL_SOURCES})
+add_library(bifctl_lib ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
 target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt

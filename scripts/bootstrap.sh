@@ -23,6 +23,20 @@ if [ "${#missing[@]}" -gt 0 ]; then
   sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
+# The charting library of the HTML reports (and, for the tests, the browser
+# driver) from the npm registry into web/node_modules; CMake embeds the
+# library into the binary. Debian's npm when there is none on PATH.
+if ! command -v npm >/dev/null 2>&1; then
+  echo "installing: npm"
+  sudo_if_needed apt-get update -qq
+  sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq npm >/dev/null
+fi
+if [ ! -f web/node_modules/plotly.js-cartesian-dist-min/plotly-cartesian.min.js ] ||
+   [ ! -d web/node_modules/playwright-core ] ||
+   [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; then
+  (cd web && npm ci --no-audit --no-fund --loglevel=error)
+fi
+
 build_dir="${BIFCTL_BUILD_DIR:-build}"
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
@@ -30,6 +44,12 @@ cmake --build "$build_dir" -j"$(nproc)"
 case "$mode" in
   main)
     "$build_dir/bifctl" hopf hp115 --param alpha --from 0.05 --to 0.6
+    # The HTML report: open loop, the cubic law of docs/design.md (beta2 four
+    # times as negative) as closed loop, a basin map; prints where it is.
+    echo
+    "$build_dir/bifctl" report hp115 --param alpha --from 0.05 --to 0.6 \
+      --input dCn --measure beta --terms cubic --target-beta2 -10.22 \
+      --basin phi=-1:1:31 --basin p=-2:2:31 --out "$build_dir/hp115-report.html"
     ;;
   test)
     # Optional: AUTO-07p (and gfortran, which it compiles models with) for the
@@ -45,6 +65,15 @@ case "$mode" in
       }
       aux_install || { sudo_if_needed apt-get update -qq && aux_install; } ||
         echo "auto-07p unavailable: the AUTO cross-check will be skipped"
+    fi
+    # Optional: Debian's chromium for the browser test of the HTML report
+    # (tests/report_browser_test.cpp), which is skipped without it.
+    if ! command -v chromium >/dev/null 2>&1; then
+      echo "installing (optional): chromium"
+      sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null ||
+        { sudo_if_needed apt-get update -qq &&
+          sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; } ||
+        echo "chromium unavailable: the browser test of the HTML report will be skipped"
     fi
     cd "$build_dir"
     ctest --output-on-failure -j"$(nproc)"

@@ -11,6 +11,8 @@
 #include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/progress.hpp"
+#include "bifctl/io/report.hpp"
+#include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/simulate/basin.hpp"
@@ -47,6 +49,7 @@ class BasinCommand : public Command {
                     "equilibria and orbits this close (relative) are one attractor")
         ->capture_default_str();
     cmd->add_option("--boundary", boundary_csv_, "write the estimated boundary as CSV");
+    AddReportOption(cmd, &report_path_);
     return cmd;
   }
 
@@ -80,6 +83,13 @@ class BasinCommand : public Command {
     nlohmann::json j = {{"model", ToJson(info)}, {"basin", ToJson(info, r)}};
     WriteOutputs(args_, j, BasinToCsv(r));
     if (!boundary_csv_.empty()) WriteFileAtomically(boundary_csv_, BasinBoundaryToCsv(r));
+    if (!report_path_.empty()) {
+      ReportDocument doc{"bifctl basin: " + info.name,
+                         fmt::format("basin of {} initial conditions", r.points.size()),
+                         {ModelSection(info, setup.problem.start)}};
+      doc.sections.push_back(BasinSection(info, r, "basin", ""));
+      WriteCommandReport(report_path_, doc, out);
+    }
     return 0;
   }
 
@@ -91,6 +101,7 @@ class BasinCommand : public Command {
   uint64_t seed_ = 1;
   double cluster_tolerance_ = 1e-2;
   std::string boundary_csv_;
+  std::string report_path_;
 };
 
 }  // namespace

@@ -7,12 +7,15 @@
 #include "bifctl/bifurcation/hopf.hpp"
 #include "bifctl/bifurcation/sensitivity.hpp"
 #include "bifctl/bifurcation/stationary.hpp"
+#include "bifctl/cli/branch_runner.hpp"
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/cycle_runner.hpp"
 #include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/json.hpp"
+#include "bifctl/io/report.hpp"
+#include "bifctl/io/report_data.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -20,109 +23,6 @@ namespace bifctl {
 namespace {
 
 using nlohmann::json;
-
-// The main branch, and with --switch the two halves of the other branch at
-// each branch point.
-std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int parameter,
-                                    double* from_out) {
-  OperatingPoint start = s.at;
-  const double from = b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
-  const double to = ParseOptionValue(b.to, "--to");
-  start.p[parameter] = from;
-  *from_out = from;
-  const ContinuationOptions options = MakeContinuationOptions(b, from, to);
-  std::vector<Branch> branches;
-  branches.push_back(Continue(s.model, start, parameter, options));
-  if (!b.switch_branches) return branches;
-  const Branch& main = branches.front();
-  for (int index : std::vector<int>(main.special)) {
-    if (main.points[index].type != PointType::kBranchPoint) continue;
-    const Eigen::VectorXd t = BranchSwitchTangent(*s.model, main, index);
-    const OperatingPoint bp = main.At(index);
-    const int n = static_cast<int>(bp.x.size());
-    for (int sign : {+1, -1}) {
-      // Start a little off the branch point, along the new tangent.
-      OperatingPoint off = bp;
-      const double h = 10 * options.initial_step;
-      off.x += sign * h * t.head(n);
-      off.p[parameter] += sign * h * t[n];
-      if (off.p[parameter] < options.parameter_min || off.p[parameter] > options.parameter_max)
-        continue;
-      try {
-        branches.push_back(Continue(s.model, off, parameter, options, Eigen::VectorXd(sign * t)));
-      } catch (const NumericalError&) {
-        // No equilibrium there: that half of the branch is absent.
-      }
-    }
-  }
-  return branches;
-}
-
-struct SpecialAnalysis {
-  std::string text;
-  json normal_forms = json::array();
-  std::vector<HopfNormalForm> hopf;
-};
-
-// Normal forms at every special point; `full` prints the complete blocks.
-SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, int normalise,
-                                     bool full, int* hopf_count) {
-  SpecialAnalysis a;
-  const ModelInfo& info = model.info();
-  int folds = 0, branch_points = 0;
-  for (int index : branch.special) {
-    const BranchPoint& p = branch.points[index];
-    try {
-      json j;
-      std::string label;
-      if (p.type == PointType::kHopf) {
-        HopfOptions ho;
-        ho.normalise_component = normalise;
-        const HopfNormalForm h =
-            ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
-        label = fmt::format("HB{}", ++*hopf_count);
-        a.text += full ? "\n" + FormatHopf(info, h, label)
-                       : fmt::format(
-                             "  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
-                             "{:.8g}  ({})\n",
-                             label, h.parameter_name, h.mu_c, h.omega, h.beta2,
-                             h.supercritical() ? "supercritical" : "subcritical");
-        j = ToJson(info, h);
-        a.hopf.push_back(h);
-      } else if (p.type == PointType::kFold) {
-        const FoldNormalForm f =
-            ComputeFoldNormalForm(model, branch.At(index), branch.parameter, normalise);
-        label = fmt::format("LP{}", ++folds);
-        a.text += full ? "\n" + FormatFold(info, f, label)
-                       : fmt::format(
-                             "  {:<5} {} = {:.12g}  l Q0(r,r) = {:.8g}  l f_mu = "
-                             "{:.8g}\n",
-                             label, f.parameter_name, f.mu_c, f.l_q0_rr, f.l_f_mu);
-        j = ToJson(info, f);
-      } else if (p.type == PointType::kBranchPoint) {
-        const BranchPointNormalForm b =
-            ComputeBranchPointNormalForm(model, branch, index, normalise);
-        label = fmt::format("BP{}", ++branch_points);
-        std::string coefficients = fmt::format("beta1 = {:.8g}", b.beta1);
-        if (b.kind == BranchPointKind::kPitchfork)
-          coefficients += fmt::format(", beta2 = {:.8g}", b.beta2);
-        a.text += full ? "\n" + FormatBranchPoint(info, b, label)
-                       : fmt::format("  {:<5} {} = {:.12g}  {}  {}\n", label, b.parameter_name,
-                                     b.mu_c, ToString(b.kind), coefficients);
-        j = ToJson(info, b);
-      } else {
-        continue;
-      }
-      j["label"] = label;
-      j["index"] = index;
-      a.normal_forms.push_back(j);
-    } catch (const NumericalError& e) {
-      a.text += fmt::format("  {} at {} = {:.12g}: normal form not computed: {}\n",
-                            ToString(p.type), branch.parameter_name, p.parameter, e.what());
-    }
-  }
-  return a;
-}
 
 class BranchCommand : public Command {
  public:
@@ -136,6 +36,7 @@ class BranchCommand : public Command {
               : app.add_subcommand("continue", "continue a branch of equilibria in one parameter");
     AddCommonOptions(cmd, &args_, true);
     AddBranchOptions(cmd, &branch_, !hopf_);
+    AddReportOption(cmd, &report_path_);
     cmd->add_option("--normalise", normalise_,
                     "state with r_k = 1 in the eigenvectors (default: the first)");
     if (hopf_) {
@@ -182,10 +83,14 @@ class BranchCommand : public Command {
     }
 
     double from = 0.0;
-    const std::vector<Branch> branches = ComputeBranches(s, branch_, parameter, &from);
+    std::ostream* progress = ProgressStream(branch_.quiet, err);
+    const std::vector<Branch> branches = ComputeBranches(s, branch_, parameter, &from, progress);
     const std::string model_text = FormatModel(*s.model);
     out << model_text.substr(0, model_text.find('\n') + 1);
     json branch_json = json::array();
+    BifurcationStudy study;
+    study.info = info;
+    study.branches = branches;
     int hopf_count = 0;
     std::vector<HopfNormalForm> hopf_points;
     for (size_t k = 0; k < branches.size(); ++k) {
@@ -198,6 +103,10 @@ class BranchCommand : public Command {
         out << "  no bifurcation points on this branch\n";
       } else {
         out << (hopf_ ? "" : "\nSpecial points:\n") << a.text;
+      }
+      for (json nf : a.normal_forms) {
+        nf["branch"] = k;
+        study.normal_forms.push_back(std::move(nf));
       }
       json bj = ToJson(info, b);
       bj["normal_forms"] = a.normal_forms;
@@ -222,6 +131,7 @@ class BranchCommand : public Command {
       std::vector<std::string> labels;
       for (size_t k = 0; k < hopf_points.size(); ++k) labels.push_back(fmt::format("HB{}", k + 1));
       cycles_.with_json = !args_.json_path.empty();
+      cycles_.progress = progress;
       cycles = ContinueCyclesFromHopfPoints(s, parameter, hopf_points, labels, cycles_, from,
                                             ParseOptionValue(branch_.to, "--to"));
       out << cycles.text;
@@ -230,6 +140,16 @@ class BranchCommand : public Command {
         WriteFileAtomically(cycles_.csv_path, CycleBranchesToCsv(info, cycles.branches));
     }
     WriteOutputs(args_, j, BranchToCsv(info, branches.front()));
+    if (!report_path_.empty()) {
+      study.cycles = cycles.branches;
+      ReportDocument doc{fmt::format("bifctl {}: {}", hopf_ ? "hopf" : "continue", info.name),
+                         fmt::format("{} in {} from {} to {}", hopf_ ? "hopf" : "continue",
+                                     branch_.parameter, from, branch_.to),
+                         {ModelSection(info, s.at)}};
+      for (auto& section : StudySections(study, hopf_ ? "hopf" : "continue"))
+        doc.sections.push_back(std::move(section));
+      WriteCommandReport(report_path_, doc, out);
+    }
     if (cycles.failed) err << "error: a branch of periodic orbits stopped early\n";
     const Branch& main = branches.front();
     if (main.termination == ContinuationTermination::kStepTooSmall ||
@@ -248,6 +168,7 @@ class BranchCommand : public Command {
   BranchArgs branch_;
   std::string normalise_;
   std::string at_;
+  std::string report_path_;
   bool no_sensitivity_ = false;
 };
 

@@ -2,7 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
+#include <ostream>
+
 #include "bifctl/io/atomic_file.hpp"
+#include "bifctl/io/progress.hpp"
+#include "bifctl/io/report.hpp"
 #include "bifctl/model/builtin.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
@@ -35,6 +40,38 @@ void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_flag("--switch", b->switch_branches,
                 "at each branch point, also continue the other branch");
   cmd->add_option("--every", b->every, "print every N-th point (default: about 30 rows)");
+  AddQuietOption(cmd, &b->quiet);
+}
+
+std::ostream* ProgressStream(bool quiet, std::ostream& err) {
+  return !quiet && StderrIsTerminal() ? &err : nullptr;
+}
+
+void AddQuietOption(CLI::App* cmd, bool* quiet) {
+  cmd->add_flag("--quiet", *quiet, "no progress bar (none is drawn when stderr is not a terminal)");
+}
+
+void AddReportOption(CLI::App* cmd, std::string* path) {
+  cmd->add_option("--report", *path,
+                  "also write the results as an interactive HTML report (one file, opens "
+                  "offline)");
+}
+
+void WriteCommandReport(const std::string& path, const ReportDocument& document,
+                        std::ostream& out) {
+  if (path.empty()) return;
+  const size_t bytes = WriteReport(path, document);
+  out << fmt::format("Report: {} ({:.1f} MB, {} plots)\n", path, bytes / 1e6,
+                     PlotIds(document).size());
+}
+
+std::string SafeFileStem(const std::string& name) {
+  std::string stem;
+  for (char c : name)
+    stem +=
+        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ? c : '_';
+  if (stem.empty() || stem.front() == '.') stem = "model" + stem;
+  return stem;
 }
 
 double ParseOptionValue(const std::string& text, const std::string& option) {

@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/cycle_text.hpp"
+#include "bifctl/io/progress.hpp"
 #include "bifctl/model/errors.hpp"
 
 namespace bifctl {
@@ -71,6 +74,35 @@ CycleOptions MakeCycleOptions(const CycleArgs& a, double from, double to) {
 
 namespace {
 
+// ContinueCycles() with a progress bar on `progress` when given: the share
+// of the step budget used, or of the way from the start to the parameter
+// bound it heads for, whichever is further.
+CycleBranch ContinueCyclesWithProgress(const Setup& s, int parameter, const CycleStart& start,
+                                       const CycleOptions& options, std::ostream* progress) {
+  if (progress == nullptr) return ContinueCycles(s.model, s.at, parameter, start, options);
+  constexpr int64_t kUnits = 1000;
+  ProgressBar bar(*progress, "orbits", kUnits, true);
+  CycleContinuation run(s.model, s.at, parameter, start, options);
+  const double from =
+      run.branch().points.empty() ? s.at.p[parameter] : run.branch().points.front().parameter;
+  int64_t done = 0;
+  while (!run.done()) {
+    run.Step();
+    const CycleBranch& branch = run.branch();
+    double fraction = static_cast<double>(branch.points.size()) / options.max_steps;
+    if (!branch.points.empty()) {
+      const double mu = branch.points.back().parameter;
+      const double bound = mu >= from ? options.parameter_max : options.parameter_min;
+      if (std::isfinite(bound) && bound != from)
+        fraction = std::max(fraction, (mu - from) / (bound - from));
+    }
+    done = std::max(done, static_cast<int64_t>(std::clamp(fraction, 0.0, 1.0) * kUnits));
+    bar.Update(done);
+  }
+  bar.Finish();
+  return run.TakeBranch();
+}
+
 // Runs one branch and, with --switch-pd, the doubled branches of its PD
 // points (breadth first), appending everything to the report.
 void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const CycleArgs& args,
@@ -86,7 +118,7 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
     Pending job = queue[q];
     CycleBranch branch;
     try {
-      branch = ContinueCycles(s.model, s.at, parameter, job.start, job.options);
+      branch = ContinueCyclesWithProgress(s, parameter, job.start, job.options, args.progress);
     } catch (const NumericalError& e) {
       report->text +=
           fmt::format("\nPeriodic orbits from {}: not computed: {}\n", job.start.origin, e.what());

@@ -7,11 +7,14 @@
 #include <ostream>
 
 #include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/cli/branch_runner.hpp"
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/cycle_runner.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/json.hpp"
+#include "bifctl/io/report.hpp"
+#include "bifctl/io/report_data.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -36,6 +39,7 @@ class CyclesCommand : public Command {
                     "start from an orbit: CSV time series over one period (columns t, states)");
     cmd->add_option("--normalise", normalise_, "state with r_k = 1 in the Hopf eigenvector");
     AddCycleOptions(cmd, &cycles_);
+    AddReportOption(cmd, &report_path_);
     return cmd;
   }
 
@@ -54,7 +58,10 @@ class CyclesCommand : public Command {
     json j = {{"model", ToJson(info)}};
 
     cycles_.with_json = !args_.json_path.empty();
+    cycles_.progress = ProgressStream(branch_.quiet, err);
     CycleReport report;
+    BifurcationStudy study;
+    study.info = info;
     if (!orbit_path_.empty()) {
       Setup start = s;
       start.at.p[parameter] = from;
@@ -71,11 +78,13 @@ class CyclesCommand : public Command {
         OperatingPoint start = s.at;
         start.p[parameter] = from;
         const Branch equilibria =
-            Continue(s.model, start, parameter, MakeContinuationOptions(branch_, from, to));
+            ContinueWithProgress(s.model, start, parameter,
+                                 MakeContinuationOptions(branch_, from, to), cycles_.progress);
         out << fmt::format("Equilibrium branch in {} from {} to {}: {} points; {}\n",
                            branch_.parameter, from, to, equilibria.points.size(),
                            equilibria.message);
         j["equilibrium_branch"] = ToJson(info, equilibria);
+        study.branches.push_back(equilibria);
         int count = 0;
         for (int index : equilibria.special) {
           if (equilibria.points[index].type != PointType::kHopf) continue;
@@ -85,6 +94,11 @@ class CyclesCommand : public Command {
             hopf.push_back(
                 ComputeHopfNormalForm(*s.model, equilibria.At(index), parameter, hopf_options));
             labels.push_back(label);
+            json nf = ToJson(info, hopf.back());
+            nf["label"] = label;
+            nf["index"] = index;
+            nf["branch"] = 0;
+            study.normal_forms.push_back(std::move(nf));
           } catch (const NumericalError& e) {
             out << fmt::format("  {} at {} = {:.10g}: normal form not computed: {}\n", label,
                                branch_.parameter, equilibria.points[index].parameter, e.what());
@@ -115,6 +129,15 @@ class CyclesCommand : public Command {
     out << report.text;
     j["cycle_branches"] = report.json;
     WriteOutputs(args_, j, CycleBranchesToCsv(info, report.branches));
+    if (!report_path_.empty()) {
+      study.cycles = report.branches;
+      ReportDocument doc{"bifctl cycles: " + info.name,
+                         fmt::format("cycles in {} from {} to {}", branch_.parameter, from, to),
+                         {ModelSection(info, s.at)}};
+      for (auto& section : StudySections(study, "cycles"))
+        doc.sections.push_back(std::move(section));
+      WriteCommandReport(report_path_, doc, out);
+    }
     if (report.failed) {
       err << "error: a branch of periodic orbits stopped early (see its message above); the "
              "points computed so far are in the output\n";
@@ -127,7 +150,7 @@ class CyclesCommand : public Command {
   CommonArgs args_;
   BranchArgs branch_;
   CycleArgs cycles_;
-  std::string hopf_label_, at_, orbit_path_, normalise_;
+  std::string hopf_label_, at_, orbit_path_, normalise_, report_path_;
 };
 
 }  // namespace

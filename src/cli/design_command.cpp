@@ -9,8 +9,10 @@
 #include <ostream>
 #include <sstream>
 
+#include "bifctl/cli/branch_runner.hpp"
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
+#include "bifctl/cli/design_runner.hpp"
 #include "bifctl/control/closed_loop.hpp"
 #include "bifctl/control/design.hpp"
 #include "bifctl/control/export.hpp"
@@ -27,24 +29,6 @@ namespace bifctl {
 namespace {
 
 using nlohmann::json;
-
-std::vector<std::string> SplitList(const std::vector<std::string>& items) {
-  std::vector<std::string> out;
-  for (const auto& item : items) {
-    std::stringstream s(item);
-    for (std::string part; std::getline(s, part, ',');)
-      if (!part.empty()) out.push_back(part);
-  }
-  return out;
-}
-
-// The model file a closed loop is derived from.
-std::shared_ptr<const TextModel> SourceOf(const ModelPtr& model) {
-  if (auto text = std::dynamic_pointer_cast<const TextModel>(model)) return text;
-  if (auto builtin = BuiltinModelText(model->info().name))
-    return TextModel::LoadString(*builtin, model->info().name + ".toml");
-  throw InputError("this model has no model file to derive the closed loop from");
-}
 
 std::string SideBySide(const HopfDesign& d, const DesignVerification& v, double distance) {
   const HopfNormalForm& o = d.open_loop;
@@ -88,30 +72,17 @@ class DesignCommand : public Command {
     cmd->add_option("--set", args_.sets, "override a parameter, name=value");
     cmd->add_option("--x0", args_.x0, "initial guess of a state, name=value");
     cmd->add_option("--param", parameter_, "bifurcation parameter")->required();
-    cmd->add_option("--input", inputs_, "control input the law may drive (repeat)")->required();
-    cmd->add_option("--measure", measured_,
-                    "states the law may use, comma-separated (default: all)");
-    cmd->add_option("--terms", terms_, "quadratic,cubic (default both)");
-    auto* beta2 = cmd->add_option("--target-beta2", target_beta2_,
-                                  "closed-loop beta2 to reach (pitchfork: beta2, "
-                                  "transcritical: beta1)");
-    auto* amplitude = cmd->add_option("--target-amplitude", target_amplitude_,
-                                      "orbit amplitude of the normalising state to reach at --at");
-    cmd->add_option("--at", at_, "mu - mu_c of the target amplitude (e.g. -0.025)");
-    beta2->excludes(amplitude);
-    cmd->add_option("--weight", weights_,
-                    "weight of a gain in the norm, NAME=w (K_dCn_beta3=2 or dCn:beta^3=2)");
-    cmd->add_option("--washout", washout_, "washout filter constant d > 0");
+    AddDesignOptions(cmd, &design_, true);
     cmd->add_option("--near", near_, "refine the Hopf point near this parameter value");
     cmd->add_option("--from", from_, "find the bifurcation by continuation from here ...");
     cmd->add_option("--to", to_, "... to here");
     cmd->add_option("--point", point_, "which special point: HB1 (default), HB2, BP1, ...");
     cmd->add_option("--schedule", schedule_,
                     "gains as functions of a second parameter, NAME=A:B:N");
-    cmd->add_option("--normalise", normalise_, "state with r_k = 1 (default: first)");
     cmd->add_option("--out", out_dir_,
                     "write closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json");
     cmd->add_option("--json", args_.json_path, "write the design report as JSON");
+    AddQuietOption(cmd, &quiet_);
     return cmd;
   }
 
@@ -119,7 +90,8 @@ class DesignCommand : public Command {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
     const int parameter = info.ParameterIndex(parameter_);
-    DesignOptions options = MakeOptions(info);
+    progress_ = ProgressStream(quiet_, err);
+    DesignOptions options = MakeDesignOptions(design_, info);
     OperatingPoint guess = s.at;
     const std::string point = point_.empty() ? "HB1" : point_;
     if (!from_.empty() || !to_.empty()) {
@@ -147,27 +119,8 @@ class DesignCommand : public Command {
         << Indent(LawText(d));
 
     // The closed loop as a model file, analysed from scratch.
-    // The open-loop file with the parameter values of this run, and the
-    // design equilibrium as initial state.
-    ModelSource source = SourceOf(s.model)->source();
-    for (int i = 0; i < info.parameter_count(); ++i)
-      source.info.parameters[i].value = d.open_loop.point.p[i];
-    for (int i = 0; i < info.state_count(); ++i)
-      source.info.states[i].value = d.open_loop.point.x[i];
-    ClosedLoopFile file;
-    file.open_loop = &source;
-    file.law = &d.law;
-    file.washout_states = d.washout_states;
-    file.washout_d = d.washout_d;
-    file.comment = fmt::format(
-        "Closed loop written by `bifctl design`: {} with purely nonlinear feedback\n"
-        "designed at {} = {:.12g} for beta2 = {:.10g} (open loop {:.10g}).\n{}",
-        info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.target_beta2, d.open_loop.beta2,
-        LawText(d));
-    const std::string closed_loop = WriteClosedLoopToml(file);
-    const double span = 0.1 * std::max(0.1, std::abs(d.open_loop.mu_c));
-    const DesignVerification v =
-        VerifyDesign(d, closed_loop, d.open_loop.mu_c - span, d.open_loop.mu_c + span);
+    const std::string closed_loop = ClosedLoopFileFor(s.model, d);
+    const DesignVerification v = VerifyNearHopfPoint(d, closed_loop);
     out << "\nVerification on the closed-loop model file (continued and analysed from scratch):";
     out << SideBySide(
         d, v, options.goal.kind == DesignGoalKind::kAmplitude ? options.goal.distance : 0.0);
@@ -209,42 +162,6 @@ class DesignCommand : public Command {
   }
 
  private:
-  DesignOptions MakeOptions(const ModelInfo& info) const {
-    DesignOptions o;
-    o.inputs = SplitList(inputs_);
-    o.measured = SplitList(measured_);
-    if (!terms_.empty()) {
-      o.terms.clear();
-      for (const auto& t : SplitList(terms_)) {
-        const auto kind = TermKindFromString(t);
-        if (!kind)
-          throw InputError(fmt::format("--terms: '{}' is not one of linear, quadratic, cubic", t));
-        o.terms.push_back(*kind);
-      }
-    }
-    if (!target_beta2_.empty()) {
-      o.goal.kind = DesignGoalKind::kBeta2;
-      o.goal.beta2 = ParseOptionValue(target_beta2_, "--target-beta2");
-    } else if (!target_amplitude_.empty()) {
-      o.goal.kind = DesignGoalKind::kAmplitude;
-      o.goal.amplitude = ParseOptionValue(target_amplitude_, "--target-amplitude");
-      if (at_.empty()) throw InputError("--target-amplitude needs --at (mu - mu_c)");
-      o.goal.distance = ParseOptionValue(at_, "--at");
-    } else {
-      throw InputError("give the goal: --target-beta2 X, or --target-amplitude A --at DMU");
-    }
-    for (const auto& text : weights_) {
-      const size_t eq = text.rfind('=');
-      if (eq == std::string::npos) throw InputError("--weight expects NAME=w, got '" + text + "'");
-      o.weights.emplace_back(text.substr(0, eq), ParseOptionValue(text.substr(eq + 1), "--weight"));
-    }
-    if (!washout_.empty()) o.washout = ParseOptionValue(washout_, "--washout");
-    o.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
-    std::string why;
-    if (!o.IsValid(&why)) throw InputError("design: " + why);
-    return o;
-  }
-
   // The labelled special point of a continuation from --from to --to.
   OperatingPoint FindPoint(const Setup& s, int parameter, const std::string& label) const {
     if (from_.empty() || to_.empty()) throw InputError("--from and --to go together");
@@ -252,7 +169,8 @@ class DesignCommand : public Command {
     BranchArgs b;
     OperatingPoint start = s.at;
     start.p[parameter] = from;
-    const Branch branch = Continue(s.model, start, parameter, MakeContinuationOptions(b, from, to));
+    const Branch branch = ContinueWithProgress(s.model, start, parameter,
+                                               MakeContinuationOptions(b, from, to), progress_);
     const std::string type = label.substr(0, 2);
     const int wanted = std::atoi(label.c_str() + 2);
     int count = 0;
@@ -391,9 +309,10 @@ class DesignCommand : public Command {
 
   CommonArgs args_;
   std::string parameter_;
-  std::vector<std::string> inputs_, measured_, terms_, weights_;
-  std::string target_beta2_, target_amplitude_, at_, washout_, near_, from_, to_, point_, schedule_,
-      normalise_, out_dir_;
+  DesignArgs design_;
+  std::string near_, from_, to_, point_, schedule_, out_dir_;
+  bool quiet_ = false;
+  std::ostream* progress_ = nullptr;
 };
 
 }  // namespace

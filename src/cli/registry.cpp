@@ -13,6 +13,7 @@ std::vector<std::unique_ptr<Command>> MakeCommands() {
   commands.push_back(MakeBasinCommand());
   commands.push_back(MakeDesignCommand());
   commands.push_back(MakeTrimCommand());
+  commands.push_back(MakeReportCommand());
   return commands;
 }
 

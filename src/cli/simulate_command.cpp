@@ -13,6 +13,8 @@
 #include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/progress.hpp"
+#include "bifctl/io/report.hpp"
+#include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
@@ -91,6 +93,7 @@ class SimulateCommand : public Command {
     cmd->add_option("--ensemble", ensemble_,
                     "CSV of runs: a header of state, parameter or input names and one row "
                     "per run; runs in parallel");
+    AddReportOption(cmd, &report_path_);
     return cmd;
   }
 
@@ -137,6 +140,14 @@ class SimulateCommand : public Command {
     json j = {{"model", ToJson(info)}, {"simulation", ToJson(info, r, true)}};
     j["simulation"]["method"] = ToString(io.method);
     WriteOutputs(args_, j, SamplesToCsv(setup.problem, r));
+    if (!report_path_.empty()) {
+      ReportDocument doc{
+          "bifctl simulate: " + info.name,
+          fmt::format("simulate from t = {} to {}", setup.options.t0, setup.options.t_end),
+          {ModelSection(info, setup.problem.start)}};
+      doc.sections.push_back(SimulationSection(info, r, "simulation", "Simulation", ""));
+      WriteCommandReport(report_path_, doc, out);
+    }
     if (!events_csv_.empty()) WriteFileAtomically(events_csv_, EventsToCsv(info, r));
     return 0;
   }
@@ -210,6 +221,19 @@ class SimulateCommand : public Command {
     }
     if (results.size() > 20) out << fmt::format("  ... {} more\n", results.size() - 20);
     WriteOutputs(args_, {{"model", ToJson(info)}, {"runs", runs}}, csv);
+    if (!report_path_.empty()) {
+      ReportTable table;
+      table.header = {"run", "steady state", "verdict", "t final"};
+      for (size_t k = 0; k < results.size(); ++k)
+        table.rows.push_back({fmt::format("{}", k), ToString(results[k].steady_state.kind),
+                              results[k].steady_state.message,
+                              fmt::format("{:.6g}", results[k].t_final)});
+      ReportDocument doc{"bifctl simulate: " + info.name,
+                         fmt::format("simulate --ensemble {}: {} runs", ensemble_, results.size()),
+                         {ModelSection(info, setup.problem.start),
+                          ReportSection{"ensemble", "Ensemble", {table}}}};
+      WriteCommandReport(report_path_, doc, out);
+    }
     if (failed > 0) {
       err << fmt::format("error: {} of {} runs failed numerically\n", failed, results.size());
       return 1;
@@ -221,6 +245,7 @@ class SimulateCommand : public Command {
   SimulationArgs sim_;
   std::string events_csv_;
   std::string ensemble_;
+  std::string report_path_;
   bool until_settled_ = false;
 };
 

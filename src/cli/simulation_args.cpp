@@ -47,7 +47,7 @@ void AddSimulationOptions(CLI::App* cmd, SimulationArgs* a, bool t_required) {
   cmd->add_option("--bound", a->bound, "diverged when some |x_i| exceeds this")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "threads for ensembles (default: every core)");
-  cmd->add_flag("--quiet", a->quiet, "no progress bar");
+  AddQuietOption(cmd, &a->quiet);
 }
 
 void DescribeInputOption(CLI::App* cmd) {

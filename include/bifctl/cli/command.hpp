@@ -32,5 +32,6 @@ std::unique_ptr<Command> MakeSimulateCommand();
 std::unique_ptr<Command> MakeBasinCommand();
 std::unique_ptr<Command> MakeDesignCommand();
 std::unique_ptr<Command> MakeTrimCommand();
+std::unique_ptr<Command> MakeReportCommand();
 
 }  // namespace bifctl

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -34,8 +35,29 @@ struct BranchArgs {
   bool no_detect = false;
   bool switch_branches = false;
   int every = 0;
+  bool quiet = false;  // --quiet: no progress bar
 };
 void AddBranchOptions(CLI::App* cmd, BranchArgs* args, bool to_required);
+
+// Where to draw progress bars: `err` when it is a terminal (stderr) and
+// --quiet is not given, otherwise nowhere (nullptr), so that logs and pipes
+// get no control characters.
+std::ostream* ProgressStream(bool quiet, std::ostream& err);
+
+// --quiet (no progress bar), for commands without the branch options.
+void AddQuietOption(CLI::App* cmd, bool* quiet);
+
+// --report FILE: also write the results as a self-contained HTML report.
+void AddReportOption(CLI::App* cmd, std::string* path);
+
+// Writes `document` to `path` (when not empty) as an HTML report and says
+// where on `out`.
+struct ReportDocument;
+void WriteCommandReport(const std::string& path, const ReportDocument& document, std::ostream& out);
+
+// A file name from a model name: letters, digits, '-', '_' and '.' kept,
+// everything else '_' (model names are free text).
+std::string SafeFileStem(const std::string& name);
 
 // A number or angle ("15deg") given to `option`; InputError otherwise.
 double ParseOptionValue(const std::string& text, const std::string& option);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,8 @@ struct CycleArgs {
   int every = 0;
   std::string csv_path;   // the cycle summary (--cycles-csv in continue)
   bool with_json = true;  // fill CycleReport::json (false: no --json given)
+  // Where to draw a progress bar per orbit branch (ProgressStream), or none.
+  std::ostream* progress = nullptr;
 };
 // --ntst, --ncol, --adapt, --cycle-ds, --cycle-ds-min, --cycle-ds-max,
 // --cycle-steps, --cycle-tol, --locate-tol, --period-weight, --max-period-ratio, --uz,

@@ -1,0 +1,141 @@
+#include "bifctl/cli/branch_runner.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "bifctl/bifurcation/stationary.hpp"
+#include "bifctl/io/json.hpp"
+#include "bifctl/io/progress.hpp"
+#include "bifctl/io/text.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+
+using nlohmann::json;
+
+Branch ContinueWithProgress(ModelPtr model, const OperatingPoint& start, int parameter,
+                            const ContinuationOptions& options, std::ostream* progress,
+                            std::optional<Eigen::VectorXd> initial_tangent) {
+  if (progress == nullptr)
+    return Continue(std::move(model), start, parameter, options, std::move(initial_tangent));
+  // Per mille of the work: the share of the parameter range covered, or of
+  // the step budget when the branch turns back (folds) or stays put.
+  constexpr int64_t kUnits = 1000;
+  ProgressBar bar(*progress, "continuation", kUnits, true);
+  Continuation run(std::move(model), start, parameter, options, std::move(initial_tangent));
+  const double from = start.p[parameter];
+  const double range =
+      options.direction > 0 ? options.parameter_max - from : from - options.parameter_min;
+  int64_t done = 0;
+  while (!run.done()) {
+    run.Step();
+    const Branch& branch = run.branch();
+    double fraction = static_cast<double>(branch.points.size()) / options.max_steps;
+    if (std::isfinite(range) && range > 0 && !branch.points.empty())
+      fraction = std::max(fraction, std::abs(branch.points.back().parameter - from) / range);
+    done = std::max(done, static_cast<int64_t>(std::min(1.0, fraction) * kUnits));
+    bar.Update(done);
+  }
+  bar.Finish();
+  return run.TakeBranch();
+}
+
+std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int parameter,
+                                    double* from_out, std::ostream* progress) {
+  OperatingPoint start = s.at;
+  const double from = b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
+  const double to = ParseOptionValue(b.to, "--to");
+  start.p[parameter] = from;
+  *from_out = from;
+  const ContinuationOptions options = MakeContinuationOptions(b, from, to);
+  std::vector<Branch> branches;
+  branches.push_back(ContinueWithProgress(s.model, start, parameter, options, progress));
+  if (!b.switch_branches) return branches;
+  const Branch& main = branches.front();
+  for (int index : std::vector<int>(main.special)) {
+    if (main.points[index].type != PointType::kBranchPoint) continue;
+    const Eigen::VectorXd t = BranchSwitchTangent(*s.model, main, index);
+    const OperatingPoint bp = main.At(index);
+    const int n = static_cast<int>(bp.x.size());
+    for (int sign : {+1, -1}) {
+      // Start a little off the branch point, along the new tangent.
+      OperatingPoint off = bp;
+      const double h = 10 * options.initial_step;
+      off.x += sign * h * t.head(n);
+      off.p[parameter] += sign * h * t[n];
+      if (off.p[parameter] < options.parameter_min || off.p[parameter] > options.parameter_max)
+        continue;
+      try {
+        branches.push_back(ContinueWithProgress(s.model, off, parameter, options, progress,
+                                                Eigen::VectorXd(sign * t)));
+      } catch (const NumericalError&) {
+        // No equilibrium there: that half of the branch is absent.
+      }
+    }
+  }
+  return branches;
+}
+
+SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, int normalise,
+                                     bool full, int* hopf_count) {
+  SpecialAnalysis a;
+  const ModelInfo& info = model.info();
+  int folds = 0, branch_points = 0;
+  for (int index : branch.special) {
+    const BranchPoint& p = branch.points[index];
+    try {
+      json j;
+      std::string label;
+      if (p.type == PointType::kHopf) {
+        HopfOptions ho;
+        ho.normalise_component = normalise;
+        const HopfNormalForm h =
+            ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
+        label = fmt::format("HB{}", ++*hopf_count);
+        a.text += full ? "\n" + FormatHopf(info, h, label)
+                       : fmt::format(
+                             "  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
+                             "{:.8g}  ({})\n",
+                             label, h.parameter_name, h.mu_c, h.omega, h.beta2,
+                             h.supercritical() ? "supercritical" : "subcritical");
+        j = ToJson(info, h);
+        a.hopf.push_back(h);
+      } else if (p.type == PointType::kFold) {
+        const FoldNormalForm f =
+            ComputeFoldNormalForm(model, branch.At(index), branch.parameter, normalise);
+        label = fmt::format("LP{}", ++folds);
+        a.text += full ? "\n" + FormatFold(info, f, label)
+                       : fmt::format(
+                             "  {:<5} {} = {:.12g}  l Q0(r,r) = {:.8g}  l f_mu = "
+                             "{:.8g}\n",
+                             label, f.parameter_name, f.mu_c, f.l_q0_rr, f.l_f_mu);
+        j = ToJson(info, f);
+      } else if (p.type == PointType::kBranchPoint) {
+        const BranchPointNormalForm b =
+            ComputeBranchPointNormalForm(model, branch, index, normalise);
+        label = fmt::format("BP{}", ++branch_points);
+        std::string coefficients = fmt::format("beta1 = {:.8g}", b.beta1);
+        if (b.kind == BranchPointKind::kPitchfork)
+          coefficients += fmt::format(", beta2 = {:.8g}", b.beta2);
+        a.text += full ? "\n" + FormatBranchPoint(info, b, label)
+                       : fmt::format("  {:<5} {} = {:.12g}  {}  {}\n", label, b.parameter_name,
+                                     b.mu_c, ToString(b.kind), coefficients);
+        j = ToJson(info, b);
+      } else {
+        continue;
+      }
+      j["label"] = label;
+      j["index"] = index;
+      a.normal_forms.push_back(j);
+    } catch (const NumericalError& e) {
+      a.text += fmt::format("  {} at {} = {:.12g}: normal form not computed: {}\n",
+                            ToString(p.type), branch.parameter_name, p.parameter, e.what());
+    }
+  }
+  return a;
+}
+
+}  // namespace bifctl
