@@ -48,7 +48,8 @@ bifctl_time() {
 }
 
 auto_steps=$("$python" "$driver" hp115 --set "$tolerances, JAC = 1" --keep /tmp/bifctl_compare_auto > /dev/null;
-             grep -c "^ *2 " /tmp/bifctl_compare_auto/fort.7; rm -rf /tmp/bifctl_compare_auto)
+             awk '($1 == 2 || $1 == -2) && $2 != 0' /tmp/bifctl_compare_auto/fort.7 | wc -l;
+             rm -rf /tmp/bifctl_compare_auto)
 bifctl_steps=$("$bifctl" cycles hp115 --param alpha --at 0.2753 --from 0.1 --to 0.6 --ntst 50 \
   --cycle-ds 0.01 --cycle-ds-min 1e-5 --cycle-ds-max 0.05 --cycle-tol 1e-7 --locate-tol 1e-5 |
   sed -n 's/.*: \([0-9]*\) points;.*/\1/p')

@@ -361,7 +361,7 @@ class RungeKutta4Stepper final : public Stepper {
     }
   }
   static constexpr int kFixedSize = FixedSize<Vector>::value;
-  odeint::runge_kutta4<Vector> stepper_;
+  odeint::runge_kutta4_classic<Vector> stepper_;
   Vector x_in_{}, f_in_{}, x_out_{};
 };
 
