@@ -341,12 +341,13 @@ template <class T>
 void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   const T zero(0.0);
   // The motion variables of the form.
-  T speed, alpha, beta = zero, phi = zero, theta = zero, p = zero, q = zero, r = zero;
-  T altitude, power;
+  T speed = zero, alpha = zero, beta = zero, phi = zero, theta = zero, psi = zero, p = zero,
+    q = zero, r = zero;
+  T altitude = zero, power = zero;
   const int extra = kCommonParameterCount;
   switch (form_) {
     case F16Form::kFull:
-      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4];
+      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4], psi = x[5];
       p = x[6], q = x[7], r = x[8], altitude = x[11], power = x[12];
       break;
     case F16Form::kFlight:
@@ -393,37 +394,8 @@ void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   loads.rotor_momentum = {par[kEngineMomentum], zero, zero};
   loads.gravity = par[kGravity];
 
-  const Vec3<T> omega = {p, q, r};
-  if (form_ == F16Form::kRollCoupling || form_ == F16Form::kRollCouplingWithGravity) {
-    const T xs[7] = {alpha, beta, p, q, r, phi, theta};
-    RollCouplingRates(speed, xs, loads, form_ == F16Form::kRollCouplingWithGravity, f);
-    return;
-  }
-  if (form_ == F16Form::kLongitudinal) {
-    const T xs[4] = {speed, alpha, q, theta};
-    T d[4];
-    LongitudinalRates(xs, loads, d);
-    f[0] = d[0], f[1] = d[1], f[2] = d[3], f[3] = d[2];
-    return;
-  }
-  const Vec3<T> g = GravityInBody(loads.gravity, phi, theta);
-  const T inv_m = T(1.0) / loads.mass;
-  const Vec3<T> a = {loads.force[0] * inv_m + g[0], loads.force[1] * inv_m + g[1],
-                     loads.force[2] * inv_m + g[2]};
-  const Vec3<T> wind = WindAxisRates(speed, alpha, beta, omega, a);
-  const Vec3<T> wdot =
-      AngularAcceleration(loads.inertia, omega, loads.moment, loads.rotor_momentum);
-  const Vec3<T> euler = EulerAngleRates(phi, theta, omega);
-  f[0] = wind[0], f[1] = wind[1], f[2] = wind[2];
-  f[3] = euler[0], f[4] = euler[1];
-  if (form_ == F16Form::kFlight) {
-    f[5] = wdot[0], f[6] = wdot[1], f[7] = wdot[2];
-    return;
-  }
-  f[5] = euler[2];
-  f[6] = wdot[0], f[7] = wdot[1], f[8] = wdot[2];
-  const Vec3<T> nav = NavigationRates(BodyVelocity(speed, alpha, beta), phi, theta, x[5]);
-  f[9] = nav[0], f[10] = nav[1], f[11] = nav[2];
+  MotionRates(form_, MotionVariables<T>{speed, alpha, beta, phi, theta, psi, p, q, r}, loads, f);
+  if (form_ != F16Form::kFull) return;
   f[12] = F16PowerRate(power, commanded_power);
 }
 

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/table.hpp"
 #include "bifctl/aircraft/units.hpp"
 #include "bifctl/model/model.hpp"
@@ -22,7 +23,6 @@ namespace bifctl {
 
 // The equations of motion an aircraft file is put on (the same forms as the
 // F-16 built-ins: f16, f16_flight, f16_long, f16_roll, f16_roll7).
-enum class AircraftForm { kFull, kFlight, kLongitudinal, kRollCoupling, kRollCouplingWithGravity };
 // "full", "flight", "longitudinal", "roll_coupling", "roll_coupling_gravity"
 std::string ToString(AircraftForm form);
 std::optional<AircraftForm> AircraftFormFromString(const std::string& text);

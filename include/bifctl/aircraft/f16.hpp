@@ -27,6 +27,7 @@
 #include <optional>
 #include <string>
 
+#include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/table.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
@@ -86,7 +87,8 @@ T F16Thrust(const F16Tables& tables, const T& power, const T& altitude, const T&
 template <class T>
 T F16PowerRate(const T& power, const T& commanded_power);
 
-enum class F16Form { kFull, kFlight, kLongitudinal, kRollCoupling, kRollCouplingWithGravity };
+// The forms are those of every aircraft model (reduced_forms.hpp).
+using F16Form = AircraftForm;
 
 class F16Model final : public Model {
  public:

@@ -79,4 +79,55 @@ void LateralAtFixedAlphaRates(const T& alpha, const T& speed, const T* x, const 
   xdot[3] = x[1] + tan(alpha) * x[2];
 }
 
+// The state sets an aircraft model offers: kFull V, alpha, beta, phi, theta,
+// psi, p, q, r, north, east, altitude (and the engine state, which the
+// model adds); kFlight the first eight without psi; kLongitudinal V, alpha,
+// theta, q; the roll-coupling forms above.
+enum class AircraftForm { kFull, kFlight, kLongitudinal, kRollCoupling, kRollCouplingWithGravity };
+
+// The motion variables of every form (zero where a form does not have them).
+template <class T>
+struct MotionVariables {
+  T speed, alpha, beta, phi, theta, psi, p, q, r;
+};
+
+// The right-hand side of `form` from the loads, in the form's state order
+// (kFull: the first twelve rates). One place for every aircraft model.
+template <class T>
+void MotionRates(AircraftForm form, const MotionVariables<T>& m, const RigidBodyLoads<T>& loads,
+                 T* f) {
+  if (form == AircraftForm::kRollCoupling || form == AircraftForm::kRollCouplingWithGravity) {
+    const T xs[7] = {m.alpha, m.beta, m.p, m.q, m.r, m.phi, m.theta};
+    RollCouplingRates(m.speed, xs, loads, form == AircraftForm::kRollCouplingWithGravity, f);
+    return;
+  }
+  if (form == AircraftForm::kLongitudinal) {
+    const T xs[4] = {m.speed, m.alpha, m.q, m.theta};
+    T rates[4];
+    LongitudinalRates(xs, loads, rates);
+    f[0] = rates[0], f[1] = rates[1], f[2] = rates[3], f[3] = rates[2];
+    return;
+  }
+  const Vec3<T> omega = {m.p, m.q, m.r};
+  const Vec3<T> g = GravityInBody(loads.gravity, m.phi, m.theta);
+  const T inv_m = T(1.0) / loads.mass;
+  const Vec3<T> a = {loads.force[0] * inv_m + g[0], loads.force[1] * inv_m + g[1],
+                     loads.force[2] * inv_m + g[2]};
+  const Vec3<T> wind = WindAxisRates(m.speed, m.alpha, m.beta, omega, a);
+  const Vec3<T> wdot =
+      AngularAcceleration(loads.inertia, omega, loads.moment, loads.rotor_momentum);
+  const Vec3<T> euler = EulerAngleRates(m.phi, m.theta, omega);
+  f[0] = wind[0], f[1] = wind[1], f[2] = wind[2];
+  f[3] = euler[0], f[4] = euler[1];
+  if (form == AircraftForm::kFlight) {
+    f[5] = wdot[0], f[6] = wdot[1], f[7] = wdot[2];
+    return;
+  }
+  f[5] = euler[2];
+  f[6] = wdot[0], f[7] = wdot[1], f[8] = wdot[2];
+  const Vec3<T> nav =
+      NavigationRates(BodyVelocity(m.speed, m.alpha, m.beta), m.phi, m.theta, m.psi);
+  f[9] = nav[0], f[10] = nav[1], f[11] = nav[2];
+}
+
 }  // namespace bifctl

@@ -145,7 +145,9 @@ T GriddedTable::Contract(int k, int offset, const AxisWeights<T>* weights) const
   T sum(0.0);
   for (int j = 0; j < wk.count; ++j) {
     const int index = offset + wk.first + j;
-    if (k + 1 == rank()) {
+    // (The kMaxAxes bound is implied by rank(); stated, the compiler sees
+    // that the recursion ends.)
+    if (k + 1 >= rank() || k + 1 >= kMaxAxes) {
       sum = sum + wk.w[j] * values_[index];
     } else {
       sum = sum + wk.w[j] * Contract(k + 1, index * n_next, weights);
