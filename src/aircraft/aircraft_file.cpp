@@ -1199,13 +1199,6 @@ AirData<T> StandardAtmosphere(const T& speed, const T& altitude) {
           0.5 * density * speed * speed, pressure};
 }
 
-template <class T>
-T* Scratch(size_t size) {
-  thread_local std::vector<T> buffer;
-  if (buffer.size() < size) buffer.resize(size);
-  return buffer.data();
-}
-
 }  // namespace
 
 AircraftModel::AircraftModel(std::shared_ptr<const AircraftDefinition> definition, ModelInfo info)
@@ -1272,7 +1265,7 @@ void AircraftModel::Rhs(const T* x, const T* par, const T* u, T* f) const {
   }
   const size_t environment_size = d.environment_size();
   const size_t program_size = d.tape.code().size();
-  T* environment = Scratch<T>(environment_size + program_size + d.tables.size());
+  T* environment = TapeScratch<T, AircraftModel>(environment_size + program_size + d.tables.size());
   T* program = environment + environment_size;
   T* table_value = program + program_size;
   for (int k = 0; k < controls; ++k) environment[kBaseVariableCount + k] = par[k] + u[k];

@@ -404,13 +404,6 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
 }
 
 // Per-thread scratch so that evaluation allocates only once per type.
-template <class T>
-T* Scratch(size_t size) {
-  thread_local std::vector<T> buffer;
-  if (buffer.size() < size) buffer.resize(size);
-  return buffer.data();
-}
-
 }  // namespace
 
 std::shared_ptr<TextModel> TextModel::LoadString(const std::string& text,
@@ -432,7 +425,7 @@ std::shared_ptr<TextModel> TextModel::LoadFile(const std::string& path) {
 
 template <class T>
 void TextModel::EvaluateGeneric(const T* x, const T* p, const T* u, T* f) const {
-  T* s = Scratch<T>(equation_tape_.code().size());
+  T* s = TapeScratch<T, TextModel>(equation_tape_.code().size());
   equation_tape_.Run(x, p, u, s);
   const auto& results = equation_tape_.results();
   for (size_t i = 0; i < results.size(); ++i) f[i] = s[results[i]];
@@ -461,7 +454,7 @@ std::vector<std::string> TextModel::EquationText() const {
 
 void TextModel::EvaluateOutputs(const double* x, const double* p, const double* u,
                                 double* y) const {
-  double* s = Scratch<double>(output_tape_.code().size());
+  double* s = TapeScratch<double, TextModel>(output_tape_.code().size());
   output_tape_.Run(x, p, u, s);
   const auto& results = output_tape_.results();
   for (size_t i = 0; i < results.size(); ++i) y[i] = s[results[i]];

@@ -15,13 +15,6 @@ void ShiftOffsets(Expression* e, int shift) {
   for (auto& a : e->args) ShiftOffsets(a.get(), shift);
 }
 
-template <class T>
-T* Scratch(size_t size) {
-  thread_local std::vector<T> buffer;
-  if (buffer.size() < size) buffer.resize(size);
-  return buffer.data();
-}
-
 }  // namespace
 
 void ThrowAtText(const std::string& what, const std::string& message, const std::string& text,
@@ -123,7 +116,7 @@ ModelExpression ModelExpression::CompileDifference(const std::string& full_text,
 
 template <class T>
 T ModelExpression::Evaluate(const T* x, const T* p, const T* u) const {
-  T* s = Scratch<T>(tape_->code().size());
+  T* s = TapeScratch<T, ModelExpression>(tape_->code().size());
   tape_->Run(x, p, u, s);
   return s[tape_->results()[0]];
 }

@@ -59,6 +59,16 @@ struct Instruction {
   int32_t c = -1;  // third operand of the fused forms
 };
 
+// Per-thread work space of `size` values for running tapes, one buffer per
+// `Owner` (a tag: the text model, simulation expressions, aircraft files), so
+// that one owner's tape may run while another's scratch is in use.
+template <class T, class Owner>
+T* TapeScratch(size_t size) {
+  thread_local std::vector<T> buffer;
+  if (buffer.size() < size) buffer.resize(size);
+  return buffer.data();
+}
+
 class Tape {
  public:
   // Slot of each requested result, in the order they were added.
