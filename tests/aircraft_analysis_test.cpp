@@ -87,6 +87,24 @@ TEST(F16Analysis, ElevatorBranchFromLowAlphaToFortyFiveDegrees) {
       << "missing the point at elevator "
       << expected[std::min(next, std::size(expected) - 1)].elevator;
 
+  // The same points with other steps (from the default first step, as the
+  // CLI runs): right after the fold at 16.8 deg the slow pair forms and
+  // moves fast, and a step must neither lose it nor take a real eigenvalue
+  // nearby for it. (With steps of 5 the three points within 0.5 deg at
+  // 38.8-39.3 deg are too close: one is missed.)
+  for (const double max_step : {0.5, 2.0}) {
+    ContinuationOptions other = options;
+    other.max_step = max_step;
+    other.initial_step = 0.01;
+    const Branch again = Continue(aircraft, start, elevator, other);
+    ASSERT_EQ(again.special.size(), std::size(expected)) << "max step " << max_step;
+    for (size_t k = 0; k < std::size(expected); ++k) {
+      const BranchPoint& p = again.points[again.special[k]];
+      EXPECT_EQ(p.type, expected[k].type) << "max step " << max_step << ", point " << k;
+      EXPECT_NEAR(p.parameter, expected[k].elevator, 1e-8) << "max step " << max_step;
+    }
+  }
+
   // Hopf normal forms, normalised on the sideslip (r_beta = 1, as the paper
   // does for wing rock): the two high-alpha points are lateral-directional
   // (Dutch roll) and subcritical; the lower ones are the phugoid.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -240,6 +241,36 @@ TEST_F(CliTest, NonFiniteStartIsBadInput) {
   EXPECT_NE(r.output.find("the equation for 'x' evaluates to NaN at the starting point"),
             std::string::npos)
       << r.output;
+}
+
+// x' = mu - x^2 from the upper branch at mu = 0.5 towards -0.5: the branch
+// folds at mu = 0 and comes back on the lower branch x = -sqrt(mu). Within
+// --from .. --to it ends at the start value; --max lets it go on to 2.
+TEST_F(CliTest, MinAndMaxWidenTheRangeBeyondFromAndTo) {
+  const std::string model = Write("fold.toml", R"toml(
+[states]
+x = 0.7071067811865476
+[parameters]
+mu = 0.5
+[equations]
+x = "mu - x^2"
+)toml");
+  auto last_point = [&](const std::string& extra) {
+    const Result r = RunBifctl("continue " + model + " --param mu --to -0.5 --json " +
+                               Path("fold.json") + " " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(Read(Path("fold.json")))["branches"][0]["points"].back();
+  };
+  const auto within = last_point("");
+  EXPECT_NEAR(within["parameter"].get<double>(), 0.5, 1e-12);
+  EXPECT_NEAR(within["state"]["x"].get<double>(), -std::sqrt(0.5), 1e-10);
+  const auto wider = last_point("--max 2");
+  EXPECT_NEAR(wider["parameter"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(wider["state"]["x"].get<double>(), -std::sqrt(2.0), 1e-10);
+  // A bound inside the range is bad input.
+  const Result narrow = RunBifctl("continue " + model + " --param mu --to -0.5 --max 0.2");
+  EXPECT_EQ(narrow.exit_code, 2);
+  EXPECT_NE(narrow.output.find("--max 0.2 is below the range"), std::string::npos) << narrow.output;
 }
 
 }  // namespace

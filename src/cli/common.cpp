@@ -31,6 +31,12 @@ void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_option("--from", b->from, "start value (default: current value)");
   auto* to = cmd->add_option("--to", b->to, "end value");
   if (to_required) to->required();
+  cmd->add_option("--min", b->range_min,
+                  "lowest parameter value the branch may reach (default: the lower of --from "
+                  "and --to); a branch that folds back past its start goes on down to it");
+  cmd->add_option("--max", b->range_max,
+                  "highest parameter value the branch may reach (default: the higher of --from "
+                  "and --to)");
   cmd->add_option("--ds", b->ds, "initial arclength step")->capture_default_str();
   cmd->add_option("--ds-min", b->ds_min, "minimum step")->capture_default_str();
   cmd->add_option("--ds-max", b->ds_max, "maximum step")->capture_default_str();
@@ -119,6 +125,20 @@ ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from, do
   o.detect_bifurcations = !b.no_detect;
   o.parameter_min = std::min(from, to);
   o.parameter_max = std::max(from, to);
+  if (!b.range_min.empty()) {
+    const double lowest = ParseOptionValue(b.range_min, "--min");
+    if (lowest > o.parameter_min)
+      throw InputError(fmt::format("--min {} is above the range --from .. --to ({} .. {})",
+                                   b.range_min, o.parameter_min, o.parameter_max));
+    o.parameter_min = lowest;
+  }
+  if (!b.range_max.empty()) {
+    const double highest = ParseOptionValue(b.range_max, "--max");
+    if (highest < o.parameter_max)
+      throw InputError(fmt::format("--max {} is below the range --from .. --to ({} .. {})",
+                                   b.range_max, o.parameter_min, o.parameter_max));
+    o.parameter_max = highest;
+  }
   o.direction = to >= from ? +1 : -1;
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);

@@ -200,16 +200,24 @@ struct Continuation::State {
   }
 
   // Nearest eigenvalue of `s` to `target` among those with Im >= 0.
-  static std::complex<double> Nearest(const Spectrum& s, std::complex<double> target) {
+  // The eigenvalue of the upper half plane nearest to `target`: among the
+  // complex ones first (a tracked pair must not be taken for a real
+  // eigenvalue that happens to lie nearer while the pair moves fast), else
+  // among all (the pair has become real: the caller rejects it).
+  static std::complex<double> Nearest(const Spectrum& s, std::complex<double> target,
+                                      double min_imag) {
     std::complex<double> best = s.eigenvalues[0];
     double distance = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < s.eigenvalues.size(); ++k) {
-      const auto v = s.eigenvalues[k];
-      if (v.imag() < 0) continue;
-      if (std::abs(v - target) < distance) {
-        distance = std::abs(v - target);
-        best = v;
+    for (const double floor : {min_imag, -1.0}) {
+      for (int k = 0; k < s.eigenvalues.size(); ++k) {
+        const auto v = s.eigenvalues[k];
+        if (v.imag() < 0 || (floor > 0 && v.imag() <= floor)) continue;
+        if (std::abs(v - target) < distance) {
+          distance = std::abs(v - target);
+          best = v;
+        }
       }
+      if (std::isfinite(distance)) break;
     }
     return best;
   }
@@ -246,7 +254,7 @@ struct Continuation::State {
       case PointType::kBranchPoint:
         return d.bordered_det;
       case PointType::kHopf: {
-        *tracked = Nearest(d.spectrum, *tracked);
+        *tracked = Nearest(d.spectrum, *tracked, FrequencyTolerance(d));
         return tracked->real();
       }
       default:
@@ -337,8 +345,13 @@ struct Continuation::State {
     for (int k = 0; k < n; ++k) {
       const int j = match[k];
       if (j < 0) continue;
+      // Each pair once, by its upper member at a. Right after a pair forms
+      // its eigenvalues move fast (like a square root), and the matching may
+      // give the conjugate at b: it is the same pair.
       const auto l0 = pa.spectrum.eigenvalues[k];
-      const auto l1 = pb.spectrum.eigenvalues[j];
+      const auto l1 = std::conj(pb.spectrum.eigenvalues[j]).imag() > 0
+                          ? std::conj(pb.spectrum.eigenvalues[j])
+                          : pb.spectrum.eigenvalues[j];
       if (!(l0.imag() > tol0 && l1.imag() > tol1)) continue;
       const double v0 = l0.real(), v1 = l1.real();
       if ((v0 > 0) != (v1 > 0)) {
@@ -387,15 +400,37 @@ struct Continuation::State {
   // Sign changes of the test functions over the step current -> next.
   std::vector<Event> DetectEvents(const PointData& next, double h) const {
     std::vector<Event> events;
-    if (!options.detect_bifurcations) return events;
-    const PointData& prev = current;
-    if ((prev.t[n] > 0) != (next.t[n] > 0))
-      events.push_back({PointType::kFold, 0, h, prev.t[n], next.t[n], {}, {}});
-    if ((prev.bordered_det > 0) != (next.bordered_det > 0))
-      events.push_back(
-          {PointType::kBranchPoint, 0, h, prev.bordered_det, next.bordered_det, {}, {}});
-    HopfEvents(prev, 0.0, next, h, 0, &events);
+    if (options.detect_bifurcations) EventsOn(current, 0.0, next, h, 0, &events);
     return events;
+  }
+
+  // Sign changes of the test functions on [a, b] (arclength from the current
+  // point). The unstable count changes by one per real crossing (fold,
+  // branch point) and by two per Hopf point; when it changes by more than
+  // the events found explain (two crossings cancelled in one test function,
+  // or eigenvalues matched wrongly because they move fast right after a
+  // pair forms), the halves are examined instead, down to 1/64.
+  void EventsOn(const PointData& pa, double a, const PointData& pb, double b, int depth,
+                std::vector<Event>* events) const {
+    constexpr int kMaxDepth = 6;
+    std::vector<Event> local;
+    if ((pa.t[n] > 0) != (pb.t[n] > 0))
+      local.push_back({PointType::kFold, a, b, pa.t[n], pb.t[n], {}, {}});
+    if ((pa.bordered_det > 0) != (pb.bordered_det > 0))
+      local.push_back({PointType::kBranchPoint, a, b, pa.bordered_det, pb.bordered_det, {}, {}});
+    HopfEvents(pa, a, pb, b, 0, &local);
+    int explained = 0;
+    for (const Event& e : local) explained += e.type == PointType::kHopf ? 2 : 1;
+    const int change = std::abs(pb.spectrum.unstable_count - pa.spectrum.unstable_count);
+    if (change > explained && depth < kMaxDepth) {
+      const double m = 0.5 * (a + b);
+      if (auto mid = PointAt(m)) {
+        EventsOn(pa, a, *mid, m, depth + 1, events);
+        EventsOn(*mid, m, pb, b, depth + 1, events);
+        return;
+      }
+    }
+    events->insert(events->end(), local.begin(), local.end());
   }
 };
 
@@ -545,6 +580,9 @@ void Continuation::Step() {
       std::complex<double> lambda = e.lambda_a;
       s.Psi(PointType::kHopf, d, &lambda);
       if (std::abs(lambda.imag()) <= s.FrequencyTolerance(d)) continue;
+      // ... and one whose tracked pair is not on the axis there is a real
+      // crossing that the tracking mistook for it.
+      if (std::abs(lambda.real()) > 1e-3 * std::max(std::abs(e.psi_a), std::abs(e.psi_b))) continue;
     }
     found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + (d.y - s.current.y).norm()));
   }

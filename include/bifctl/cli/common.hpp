@@ -29,6 +29,9 @@ struct BranchArgs {
   std::string parameter;
   std::string from;
   std::string to;
+  // --min, --max: the range the branch may explore when it is wider than
+  // from..to (a branch that folds back past its start goes on inside it).
+  std::string range_min, range_max;
   double ds = 0.01, ds_min = 1e-8, ds_max = 0.05;
   int max_steps = 2000;
   double max_norm = 1e6;
