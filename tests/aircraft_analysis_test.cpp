@@ -8,6 +8,7 @@
 #include "bifctl/aircraft/f16.hpp"
 #include "bifctl/aircraft/trim.hpp"
 #include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/bifurcation/stationary.hpp"
 #include "bifctl/continuation/continuation.hpp"
 #include "bifctl/continuation/equilibrium.hpp"
 
@@ -125,6 +126,29 @@ TEST(F16Analysis, ElevatorBranchFromLowAlphaToFortyFiveDegrees) {
   // Longitudinal: the sideslip component is only the engine's gyroscopic
   // coupling (h x omega turns pitch rate into a yawing moment).
   EXPECT_LT(std::abs(phugoid.r[beta]), 1e-5);
+
+  // The branch point at 45.4 deg: the engine's angular momentum breaks the
+  // mirror symmetry (h x omega turns yaw rate into pitching moment), so the
+  // departure is transcritical, one side preferred; without it the same
+  // point is a symmetric pitchfork (beta1 = 0).
+  const int momentum = info.ParameterIndex("engine_momentum");
+  const BranchPointNormalForm departure =
+      ComputeBranchPointNormalForm(*aircraft, branch, found[13], beta);
+  EXPECT_EQ(departure.kind, BranchPointKind::kTranscritical);
+  EXPECT_NEAR(departure.beta1, -0.41574436, 1e-6);  // r_beta = 1
+  OperatingPoint without_engine_momentum = start;
+  without_engine_momentum.p[momentum] = 0.0;
+  const Branch symmetric = Continue(aircraft, without_engine_momentum, elevator, options);
+  int pitchforks = 0;
+  for (int k : symmetric.special) {
+    if (symmetric.points[k].type != PointType::kBranchPoint) continue;
+    const BranchPointNormalForm b = ComputeBranchPointNormalForm(*aircraft, symmetric, k, beta);
+    EXPECT_NEAR(b.mu_c, 0.206872351, 1e-6);
+    EXPECT_EQ(b.kind, BranchPointKind::kPitchfork);
+    EXPECT_LT(std::abs(b.beta1), 1e-12);
+    ++pitchforks;
+  }
+  EXPECT_EQ(pitchforks, 1);
 }
 
 // f16_roll (alpha, beta, p, q, r at V = 350 ft/s, 10 000 ft), aileron
