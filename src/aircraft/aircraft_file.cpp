@@ -1241,28 +1241,9 @@ void AircraftModel::Rhs(const T* x, const T* par, const T* u, T* f) const {
   const int controls = d.control_count;
   const T* common = par + controls;
   const int extra = controls + kCommonParameterCount;
-  T speed = zero, alpha = zero, beta = zero, phi = zero, theta = zero, psi = zero, p = zero,
-    q = zero, r = zero;
   T altitude = zero, power = zero;
-  switch (d.form) {
-    case AircraftForm::kFull:
-      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4], psi = x[5];
-      p = x[6], q = x[7], r = x[8], altitude = x[11];
-      break;
-    case AircraftForm::kFlight:
-      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4];
-      p = x[5], q = x[6], r = x[7], altitude = par[extra];
-      break;
-    case AircraftForm::kLongitudinal:
-      speed = x[0], alpha = x[1], theta = x[2], q = x[3], altitude = par[extra];
-      break;
-    case AircraftForm::kRollCoupling:
-    case AircraftForm::kRollCouplingWithGravity:
-      alpha = x[0], beta = x[1], p = x[2], q = x[3], r = x[4];
-      speed = par[extra], altitude = par[extra + 1];
-      if (d.form == AircraftForm::kRollCouplingWithGravity) phi = x[5], theta = x[6];
-      break;
-  }
+  const MotionVariables<T> motion = UnpackMotion(d.form, x, par + extra, &altitude);
+  const auto& [speed, alpha, beta, phi, theta, psi, p, q, r] = motion;
   const size_t environment_size = d.environment_size();
   const size_t program_size = d.tape.code().size();
   T* environment = TapeScratch<T, AircraftModel>(environment_size + program_size + d.tables.size());
@@ -1375,7 +1356,7 @@ void AircraftModel::Rhs(const T* x, const T* par, const T* u, T* f) const {
   loads.rotor_momentum = {common[kParameterEngineMomentum], zero, zero};
   loads.gravity = common[kParameterGravity];
 
-  MotionRates(d.form, MotionVariables<T>{speed, alpha, beta, phi, theta, psi, p, q, r}, loads, f);
+  MotionRates(d.form, motion, loads, f);
   if (power_state) f[12] = F16PowerRate(power, commanded_power);
 }
 

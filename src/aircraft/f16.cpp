@@ -340,30 +340,11 @@ F16Model::F16Model(F16Form form, std::shared_ptr<const F16Tables> tables)
 template <class T>
 void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   const T zero(0.0);
-  // The motion variables of the form.
-  T speed = zero, alpha = zero, beta = zero, phi = zero, theta = zero, psi = zero, p = zero,
-    q = zero, r = zero;
   T altitude = zero, power = zero;
   const int extra = kCommonParameterCount;
-  switch (form_) {
-    case F16Form::kFull:
-      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4], psi = x[5];
-      p = x[6], q = x[7], r = x[8], altitude = x[11], power = x[12];
-      break;
-    case F16Form::kFlight:
-      speed = x[0], alpha = x[1], beta = x[2], phi = x[3], theta = x[4];
-      p = x[5], q = x[6], r = x[7], altitude = par[extra];
-      break;
-    case F16Form::kLongitudinal:
-      speed = x[0], alpha = x[1], theta = x[2], q = x[3], altitude = par[extra];
-      break;
-    case F16Form::kRollCoupling:
-    case F16Form::kRollCouplingWithGravity:
-      alpha = x[0], beta = x[1], p = x[2], q = x[3], r = x[4];
-      speed = par[extra], altitude = par[extra + 1];
-      if (form_ == F16Form::kRollCouplingWithGravity) phi = x[5], theta = x[6];
-      break;
-  }
+  const MotionVariables<T> motion = UnpackMotion(form_, x, par + extra, &altitude);
+  const auto& [speed, alpha, beta, phi, theta, psi, p, q, r] = motion;
+  if (form_ == F16Form::kFull) power = x[12];
   const T throttle = par[kThrottle] + u[0];
   const T elevator = (par[kElevator] + u[1]) * kDegPerRad;
   const T aileron = (par[kAileron] + u[2]) * kDegPerRad;
@@ -394,7 +375,7 @@ void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   loads.rotor_momentum = {par[kEngineMomentum], zero, zero};
   loads.gravity = par[kGravity];
 
-  MotionRates(form_, MotionVariables<T>{speed, alpha, beta, phi, theta, psi, p, q, r}, loads, f);
+  MotionRates(form_, motion, loads, f);
   if (form_ != F16Form::kFull) return;
   f[12] = F16PowerRate(power, commanded_power);
 }

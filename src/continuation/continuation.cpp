@@ -316,31 +316,23 @@ struct Continuation::State {
   }
 
   // Hopf events on [a, b] (arclength from the current point), from the
-  // spectra at both ends. A pair that is complex at one end only and whose
-  // real part has the other sign at the other end formed or split within
-  // the interval, perhaps after crossing the axis as a pair (next to a fold,
-  // say): the halves are examined instead, down to 1/1024 of the interval.
-  void HopfEvents(const PointData& pa, double a, const PointData& pb, double b, int depth,
+  // spectra at both ends, appended to `events`. Returns false when the ends
+  // cannot tell (the events are then incomplete): a pair that is complex at one end only and whose
+  // real part has the other sign at the other end formed or split within the interval, perhaps
+  // after crossing the axis as a pair (next to a fold, say); the caller then looks at the halves.
+  bool HopfEvents(const PointData& pa, double a, const PointData& pb, double b,
                   std::vector<Event>* events) const {
-    constexpr int kMaxDepth = 10;
     const double h = b - a;
     const std::vector<int> match = Match(pa, pb, h);
     const double tol0 = FrequencyTolerance(pa), tol1 = FrequencyTolerance(pb);
-    if (depth < kMaxDepth) {
-      for (int k = 0; k < n; ++k) {
-        const int j = match[k];
-        if (j < 0) continue;
-        const auto l0 = pa.spectrum.eigenvalues[k];
-        const auto l1 = pb.spectrum.eigenvalues[j];
-        const bool complex0 = std::abs(l0.imag()) > tol0, complex1 = std::abs(l1.imag()) > tol1;
-        if (complex0 == complex1 || (l0.real() > 0) == (l1.real() > 0)) continue;
-        const double m = 0.5 * (a + b);
-        auto mid = PointAt(m);
-        if (!mid) break;
-        HopfEvents(pa, a, *mid, m, depth + 1, events);
-        HopfEvents(*mid, m, pb, b, depth + 1, events);
-        return;
-      }
+    bool resolved = true;
+    for (int k = 0; k < n; ++k) {
+      const int j = match[k];
+      if (j < 0) continue;
+      const auto l0 = pa.spectrum.eigenvalues[k];
+      const auto l1 = pb.spectrum.eigenvalues[j];
+      const bool complex0 = std::abs(l0.imag()) > tol0, complex1 = std::abs(l1.imag()) > tol1;
+      if (complex0 != complex1 && (l0.real() > 0) != (l1.real() > 0)) resolved = false;
     }
     for (int k = 0; k < n; ++k) {
       const int j = match[k];
@@ -395,6 +387,7 @@ struct Continuation::State {
         break;
       }
     }
+    return resolved;
   }
 
   // Sign changes of the test functions over the step current -> next.
@@ -405,24 +398,24 @@ struct Continuation::State {
   }
 
   // Sign changes of the test functions on [a, b] (arclength from the current
-  // point). The unstable count changes by one per real crossing (fold,
-  // branch point) and by two per Hopf point; when it changes by more than
-  // the events found explain (two crossings cancelled in one test function,
-  // or eigenvalues matched wrongly because they move fast right after a
-  // pair forms), the halves are examined instead, down to 1/64.
+  // point). The halves are examined instead, down to 1/1024, when the ends
+  // cannot tell (see HopfEvents) or when the unstable count changes by more
+  // than the events found explain (one per real crossing, two per Hopf
+  // point: two crossings cancelled in one test function, or eigenvalues
+  // matched wrongly because they move fast right after a pair forms).
   void EventsOn(const PointData& pa, double a, const PointData& pb, double b, int depth,
                 std::vector<Event>* events) const {
-    constexpr int kMaxDepth = 6;
+    constexpr int kMaxDepth = 10;
     std::vector<Event> local;
     if ((pa.t[n] > 0) != (pb.t[n] > 0))
       local.push_back({PointType::kFold, a, b, pa.t[n], pb.t[n], {}, {}});
     if ((pa.bordered_det > 0) != (pb.bordered_det > 0))
       local.push_back({PointType::kBranchPoint, a, b, pa.bordered_det, pb.bordered_det, {}, {}});
-    HopfEvents(pa, a, pb, b, 0, &local);
+    const bool resolved = HopfEvents(pa, a, pb, b, &local);
     int explained = 0;
     for (const Event& e : local) explained += e.type == PointType::kHopf ? 2 : 1;
     const int change = std::abs(pb.spectrum.unstable_count - pa.spectrum.unstable_count);
-    if (change > explained && depth < kMaxDepth) {
+    if ((!resolved || change > explained) && depth < kMaxDepth) {
       const double m = 0.5 * (a + b);
       if (auto mid = PointAt(m)) {
         EventsOn(pa, a, *mid, m, depth + 1, events);

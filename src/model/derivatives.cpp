@@ -91,20 +91,10 @@ Eigen::VectorXd Rhs(const Model& model, const OperatingPoint& at) {
 
 Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, int parameter) {
   const int n = static_cast<int>(at.x.size());
-  const int np = static_cast<int>(at.p.size()), nu = static_cast<int>(at.u.size());
-  std::vector<Dual> x(n), p(np), u(nu), f(n);
-  for (int i = 0; i < n; ++i) x[i] = Dual(at.x[i]);
-  for (int i = 0; i < np; ++i) p[i] = Dual(at.p[i]);
-  for (int i = 0; i < nu; ++i) u[i] = Dual(at.u[i]);
-  const int columns = parameter >= 0 ? n + 1 : n;
-  Eigen::MatrixXd J(n, columns);
-  for (int j = 0; j < columns; ++j) {
-    Dual& seeded = j < n ? x[j] : p[parameter];
-    seeded[1] = 1.0;
-    model.Evaluate(x.data(), p.data(), u.data(), f.data());
-    seeded[1] = 0.0;
-    for (int i = 0; i < n; ++i) J(i, j) = f[i][1];
-  }
+  Eigen::MatrixXd J(n, parameter >= 0 ? n + 1 : n);
+  Eigen::VectorXd f(n);
+  JacobianWorkspace workspace;
+  workspace.Evaluate(model, at.x.data(), at.p.data(), at.u.data(), parameter, f.data(), J.data());
   return J;
 }
 

@@ -91,6 +91,37 @@ struct MotionVariables {
   T speed, alpha, beta, phi, theta, psi, p, q, r;
 };
 
+// The motion variables of `form` from its state x, and the altitude. What a
+// form has no state for comes from the fixed flight condition `condition`:
+// the altitude, and for the roll-coupling forms the speed before it.
+template <class T>
+MotionVariables<T> UnpackMotion(AircraftForm form, const T* x, const T* condition, T* altitude) {
+  const T zero(0.0);
+  MotionVariables<T> m{zero, zero, zero, zero, zero, zero, zero, zero, zero};
+  switch (form) {
+    case AircraftForm::kFull:
+      m = {x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8]};
+      *altitude = x[11];
+      break;
+    case AircraftForm::kFlight:
+      m = {x[0], x[1], x[2], x[3], x[4], zero, x[5], x[6], x[7]};
+      *altitude = condition[0];
+      break;
+    case AircraftForm::kLongitudinal:
+      m.speed = x[0], m.alpha = x[1], m.theta = x[2], m.q = x[3];
+      *altitude = condition[0];
+      break;
+    case AircraftForm::kRollCoupling:
+    case AircraftForm::kRollCouplingWithGravity:
+      m.alpha = x[0], m.beta = x[1], m.p = x[2], m.q = x[3], m.r = x[4];
+      m.speed = condition[0];
+      *altitude = condition[1];
+      if (form == AircraftForm::kRollCouplingWithGravity) m.phi = x[5], m.theta = x[6];
+      break;
+  }
+  return m;
+}
+
 // The right-hand side of `form` from the loads, in the form's state order
 // (kFull: the first twelve rates). One place for every aircraft model.
 template <class T>
