@@ -87,7 +87,7 @@ def availability():
 
 
 def fail(message, log=None):
-    sys.stderr.write("run_auto.py: %s\n" % message)
+    sys.stderr.write("%s: %s\n" % (os.path.basename(sys.argv[0]), message))
     if log and os.path.exists(log):
         with open(log) as f:
             sys.stderr.write(f.read()[-4000:])

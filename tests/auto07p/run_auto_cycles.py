@@ -42,6 +42,10 @@ import sys
 import tempfile
 import time
 
+# The AUTO installation, compiler and number parsing are those of the
+# equilibrium driver.
+from run_auto import auto_dir, availability, fail, make_variables, parse_float
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 UNAVAILABLE = 77
 OVERRIDES = []  # --set "KEY = VALUE": constants for every run
@@ -77,51 +81,6 @@ MODELS = {
                   "UZSTOP = {1: 0.4}",
     },
 }
-
-
-def auto_dir():
-    return os.environ.get("AUTO_DIR") or "/usr/lib/auto-07p"
-
-
-def make_variables(directory):
-    variables = {"FC": "gfortran", "FFLAGS": "-O2 -fopenmp"}
-    path = os.path.join(directory, "cmds", "cmds.make")
-    if os.path.exists(path):
-        with open(path) as f:
-            for line in f:
-                m = re.match(r"^(FC|FFLAGS)\s*=\s*(.*)$", line.strip())
-                if m:
-                    variables[m.group(1)] = m.group(2)
-    return variables
-
-
-def availability():
-    directory = auto_dir()
-    objects = glob.glob(os.path.join(directory, "lib", "*.o"))
-    if not any(os.path.basename(o) == "main.o" for o in objects):
-        return ("AUTO-07p is not installed (no %s/lib/main.o; on Debian: "
-                "apt-get install auto-07p)" % directory)
-    fc = make_variables(directory)["FC"].split()[0]
-    if shutil.which(fc) is None:
-        return ("the Fortran compiler '%s' that AUTO-07p needs is not "
-                "installed (on Debian: apt-get install gfortran)" % fc)
-    return None
-
-
-def fail(message, log=None):
-    sys.stderr.write("run_auto_cycles.py: %s\n" % message)
-    if log and os.path.exists(log):
-        with open(log) as f:
-            sys.stderr.write(f.read()[-4000:])
-    sys.exit(1)
-
-
-def parse_float(text):
-    # Fortran may drop the E of a three-digit exponent (1.0-100).
-    text = text.strip()
-    if re.match(r"^[-+]?[0-9.]+[-+][0-9]+$", text):
-        text = re.sub(r"([0-9.])([-+][0-9]+)$", r"\1E\2", text)
-    return float(text)
 
 
 def read_s_file(path):
