@@ -13,16 +13,21 @@
 namespace bifctl {
 namespace {
 
+// Right-hand-side evaluations of `model` at `at`, one item each.
+void MeasureRhs(benchmark::State& state, const Model& model, const OperatingPoint& at) {
+  Eigen::VectorXd f(at.x.size());
+  for (auto _ : state) {
+    model.Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
+    benchmark::DoNotOptimize(f.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 void BM_F16FullRhs(benchmark::State& state) {
   const ModelPtr model = LoadModel("f16");
   OperatingPoint at = OperatingPoint::Defaults(*model);
   at.x << 500, 0.5, -0.2, -1, 1, -1, 0.7, -0.8, 0.9, 1000, 900, 10000, 90;
-  Eigen::VectorXd f(13);
-  for (auto _ : state) {
-    model->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
-    benchmark::DoNotOptimize(f.data());
-  }
-  state.SetItemsProcessed(state.iterations());
+  MeasureRhs(state, *model, at);
 }
 BENCHMARK(BM_F16FullRhs);
 
@@ -33,25 +38,13 @@ void BM_F16FileFlightRhsCubic(benchmark::State& state) {
   const std::filesystem::path file =
       std::filesystem::path(__FILE__).parent_path().parent_path() / "models/f16.aircraft.toml";
   const ModelPtr model = LoadModel(file.string());
-  const OperatingPoint at = OperatingPoint::Defaults(*model);
-  Eigen::VectorXd f(8);
-  for (auto _ : state) {
-    model->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
-    benchmark::DoNotOptimize(f.data());
-  }
-  state.SetItemsProcessed(state.iterations());
+  MeasureRhs(state, *model, OperatingPoint::Defaults(*model));
 }
 BENCHMARK(BM_F16FileFlightRhsCubic);
 
 void BM_F16FlightRhsCubic(benchmark::State& state) {
   const ModelPtr model = LoadModel("f16_flight");
-  const OperatingPoint at = OperatingPoint::Defaults(*model);
-  Eigen::VectorXd f(8);
-  for (auto _ : state) {
-    model->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
-    benchmark::DoNotOptimize(f.data());
-  }
-  state.SetItemsProcessed(state.iterations());
+  MeasureRhs(state, *model, OperatingPoint::Defaults(*model));
 }
 BENCHMARK(BM_F16FlightRhsCubic);
 
