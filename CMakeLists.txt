@@ -11,6 +11,28 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BIFCTL_BUILD_TESTS "Build the tests" ON)
 option(BIFCTL_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# bifctl is built where it runs (scripts/bootstrap.sh), so by default it uses
+# the vector instructions of that processor (AVX2 for the collocation
+# kernels; not AVX-512, whose Eigen paths GCC 12 warns about and which buys
+# nothing at these small sizes); OFF gives a portable x86-64 build.
+# Multiply-adds are not fused behind the code's back (GCC would in C++
+# mode), so bifctl's own loops round the same either way.
+option(BIFCTL_NATIVE "Optimise for the processor of the building machine" ON)
+
+include(CheckCXXCompilerFlag)
+if(BIFCTL_NATIVE)
+  check_cxx_compiler_flag(-march=native BIFCTL_HAS_MARCH_NATIVE)
+  if(BIFCTL_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native -ffp-contract=off)
+    check_cxx_compiler_flag(-mno-avx512f BIFCTL_HAS_NO_AVX512)
+    if(BIFCTL_HAS_NO_AVX512)
+      add_compile_options(-mno-avx512f)
+    endif()
+  endif()
+endif()
+# Math functions never report through errno here, so the compiler may inline
+# sqrt and merge sin and cos of one argument into one sincos call.
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -92,15 +114,32 @@ endforeach()
 add_library(bifctl_lib ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
-target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt
+# fmt and toml++ are used as header-only libraries (Debian ships them as
+# shared libraries only), so that the executable can be linked statically.
+target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt-header-only
                       nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 Boost::headers)
+                      PRIVATE CLI11::CLI11 Boost::headers)
+target_compile_definitions(bifctl_lib PRIVATE TOML_HEADER_ONLY=1)
 target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
 target_compile_definitions(bifctl_lib PUBLIC
   BIFCTL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(bifctl src/cli/main.cpp)
 target_link_libraries(bifctl PRIVATE bifctl_lib CLI11::CLI11)
+# A static executable starts in about half the time of one that loads
+# libstdc++ at run time (1.4 against 2.9 ms for hello world here), which is
+# a fifth of a short run.
+option(BIFCTL_STATIC "Link the bifctl executable statically" ON)
+if(BIFCTL_STATIC)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+  check_cxx_source_compiles("#include <iostream>\nint main() { std::cout << 1; }"
+                            BIFCTL_CAN_LINK_STATIC)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+  if(BIFCTL_CAN_LINK_STATIC)
+    target_link_options(bifctl PRIVATE -static)
+  endif()
+endif()
 
 if(BIFCTL_BUILD_TESTS)
   enable_testing()

@@ -6,8 +6,10 @@
 # special points to 1e-5 of the step, AUTO's EPSS = 1e-5), the same steps
 # (DS = 0.01, DSMIN = 1e-5, DSMAX = 0.05), mesh adaptation every 3 steps,
 # Floquet multipliers and bifurcation detection at every point. Both run as
-# single-threaded processes (OMP_NUM_THREADS=1 for AUTO); each is run
-# REPEAT times and the fastest run counts.
+# single-threaded processes (OMP_NUM_THREADS=1 for AUTO), timed the same way
+# (wall time of the whole process from Python's perf_counter around
+# subprocess.call, bench/fastest_run.py); each is run REPEAT times and the
+# fastest run counts.
 #
 #   bash bench/compare_auto.sh [BUILD_DIR] [REPEAT]
 #
@@ -37,14 +39,9 @@ auto_time() {  # $1: JAC
 }
 
 bifctl_time() {
-  for _ in $(seq "$repeat"); do
-    start=$(date +%s.%N)
-    "$bifctl" cycles hp115 --param alpha --at 0.2753 --from 0.1 --to 0.6 --ntst 50 --ncol 4 \
-      --cycle-ds 0.01 --cycle-ds-min 1e-5 --cycle-ds-max 0.05 --cycle-tol 1e-7 --locate-tol 1e-5 \
-      > /dev/null
-    end=$(date +%s.%N)
-    echo "$end - $start" | bc -l
-  done | fastest
+  "$python" bench/fastest_run.py "$repeat" "$bifctl" cycles hp115 --param alpha --at 0.2753 \
+    --from 0.1 --to 0.6 --ntst 50 --ncol 4 --cycle-ds 0.01 --cycle-ds-min 1e-5 \
+    --cycle-ds-max 0.05 --cycle-tol 1e-7 --locate-tol 1e-5 --quiet
 }
 
 auto_steps=$("$python" "$driver" hp115 --set "$tolerances, JAC = 1" --keep /tmp/bifctl_compare_auto > /dev/null;

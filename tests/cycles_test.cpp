@@ -84,6 +84,39 @@ TEST(CycleContinuation, QuinticHopfNormalFormMatchesTheClosedForm) {
   EXPECT_LT(user.back()->multipliers.Nontrivial()[0].real(), 1e-12);
 }
 
+TEST(CycleContinuation, WithoutKeepingOrbitsOnlySpecialPointsAndTheLastHaveThem) {
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
+  CycleOptions o;
+  o.ntst = 20;
+  o.parameter_min = -0.6;
+  o.parameter_max = 0.3;
+  o.max_step = 0.1;
+  o.user_values = {-0.1};
+  const CycleBranch kept = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  o.keep_orbits = false;
+  const CycleBranch lean = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  ASSERT_EQ(lean.points.size(), kept.points.size());
+  ASSERT_GT(lean.points.size(), 10u);
+  ASSERT_EQ(lean.special, kept.special);
+  int stripped = 0;
+  for (size_t i = 0; i < lean.points.size(); ++i) {
+    const CyclePoint& p = lean.points[i];
+    const CyclePoint& q = kept.points[i];
+    // The same branch: parameters, periods and measures to the bit.
+    EXPECT_EQ(p.parameter, q.parameter);
+    EXPECT_EQ(p.period(), q.period());
+    EXPECT_EQ(p.measures.l2_norm, q.measures.l2_norm);
+    const bool orbit_kept = p.type != CyclePointType::kRegular || i + 1 == lean.points.size();
+    if (orbit_kept) {
+      EXPECT_EQ(p.orbit.nodes, q.orbit.nodes) << "point " << i;
+    } else {
+      EXPECT_EQ(p.orbit.nodes.size(), 0) << "point " << i;
+      ++stripped;
+    }
+  }
+  EXPECT_GT(stripped, 5);
+}
+
 TEST(CycleContinuation, FindsTheNeimarkSackerPointOfAProductSystem) {
   // A planar Hopf oscillator (radius sqrt(mu), period 2 pi) times a focus
   // whose eigenvalues mu - 1 +- 2.3 i cross at mu = 1: the cycle's

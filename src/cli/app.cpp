@@ -1,7 +1,10 @@
 #include "bifctl/cli/app.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 
 #include "bifctl/cli/command.hpp"
 #include "bifctl/model/errors.hpp"
@@ -12,9 +15,20 @@ int RunCli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"bifctl: bifurcation analysis and bifurcation control design"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "bifctl 0.1.0");
-  std::vector<std::unique_ptr<Command>> commands = MakeCommands();
+  const std::string first = argc > 1 ? argv[1] : "";
+  const auto& registry = CommandRegistry();
+  const bool named = std::any_of(registry.begin(), registry.end(),
+                                 [&](const CommandEntry& e) { return first == e.name; });
+  std::vector<std::unique_ptr<Command>> commands;
   std::vector<CLI::App*> subcommands;
-  for (auto& c : commands) subcommands.push_back(c->Add(app));
+  for (const CommandEntry& entry : registry) {
+    if (named && first != entry.name) continue;
+    commands.push_back(entry.make());
+    subcommands.push_back(commands.back()->Add(app));
+    if (subcommands.back()->get_name() != entry.name)
+      throw std::logic_error("command registered as " + std::string(entry.name) + " adds " +
+                             subcommands.back()->get_name());
+  }
   try {
     try {
       app.parse(argc, argv);

@@ -131,6 +131,7 @@ class BranchCommand : public Command {
       std::vector<std::string> labels;
       for (size_t k = 0; k < hopf_points.size(); ++k) labels.push_back(fmt::format("HB{}", k + 1));
       cycles_.with_json = !args_.json_path.empty();
+      cycles_.keep_orbits = cycles_.with_json && !cycles_.no_orbits;
       cycles_.progress = progress;
       cycles = ContinueCyclesFromHopfPoints(s, parameter, hopf_points, labels, cycles_, from,
                                             ParseOptionValue(branch_.to, "--to"));

@@ -63,6 +63,7 @@ CycleOptions MakeCycleOptions(const CycleArgs& a, double from, double to) {
   o.period_weight = a.period_weight;
   o.max_period_ratio = a.max_period_ratio;
   o.detect_bifurcations = !a.no_detect;
+  o.keep_orbits = a.keep_orbits;
   o.parameter_min = std::min(from, to);
   o.parameter_max = std::max(from, to);
   o.direction = to >= from ? +1 : -1;

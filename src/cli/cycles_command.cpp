@@ -58,6 +58,7 @@ class CyclesCommand : public Command {
     json j = {{"model", ToJson(info)}};
 
     cycles_.with_json = !args_.json_path.empty();
+    cycles_.keep_orbits = cycles_.with_json && !cycles_.no_orbits;
     cycles_.progress = ProgressStream(branch_.quiet, err);
     CycleReport report;
     BifurcationStudy study;

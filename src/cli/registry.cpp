@@ -2,19 +2,15 @@
 
 namespace bifctl {
 
-std::vector<std::unique_ptr<Command>> MakeCommands() {
-  std::vector<std::unique_ptr<Command>> commands;
-  commands.push_back(MakeInfoCommand());
-  commands.push_back(MakeEquilibriumCommand());
-  commands.push_back(MakeContinueCommand());
-  commands.push_back(MakeHopfCommand());
-  commands.push_back(MakeCyclesCommand());
-  commands.push_back(MakeSimulateCommand());
-  commands.push_back(MakeBasinCommand());
-  commands.push_back(MakeDesignCommand());
-  commands.push_back(MakeTrimCommand());
-  commands.push_back(MakeReportCommand());
-  return commands;
+const std::vector<CommandEntry>& CommandRegistry() {
+  static const std::vector<CommandEntry> registry = {
+      {"info", MakeInfoCommand},         {"equilibrium", MakeEquilibriumCommand},
+      {"continue", MakeContinueCommand}, {"hopf", MakeHopfCommand},
+      {"cycles", MakeCyclesCommand},     {"simulate", MakeSimulateCommand},
+      {"basin", MakeBasinCommand},       {"design", MakeDesignCommand},
+      {"trim", MakeTrimCommand},         {"report", MakeReportCommand},
+  };
+  return registry;
 }
 
 }  // namespace bifctl

@@ -67,6 +67,7 @@ StudyResult RunStudy(const Setup& s, const std::string& name, int parameter,
     std::vector<std::string> labels;
     for (size_t k = 0; k < r.hopf.size(); ++k) labels.push_back(fmt::format("HB{}", k + 1));
     cycle_args.with_json = false;
+    cycle_args.keep_orbits = false;
     cycle_args.progress = progress;
     CycleReport cycles =
         ContinueCyclesFromHopfPoints(s, parameter, r.hopf, labels, cycle_args, from, to);

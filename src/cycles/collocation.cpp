@@ -35,8 +35,7 @@ void GaussLegendre(int count, Eigen::VectorXd* points, Eigen::VectorXd* weights)
   }
 }
 
-Eigen::VectorXd LagrangeBasis(int degree, double z) {
-  Eigen::VectorXd l(degree + 1);
+void LagrangeWeights(int degree, double z, double* l) {
   for (int i = 0; i <= degree; ++i) {
     double v = 1.0;
     const double zi = static_cast<double>(i) / degree;
@@ -47,6 +46,11 @@ Eigen::VectorXd LagrangeBasis(int degree, double z) {
     }
     l[i] = v;
   }
+}
+
+Eigen::VectorXd LagrangeBasis(int degree, double z) {
+  Eigen::VectorXd l(degree + 1);
+  LagrangeWeights(degree, z, l.data());
   return l;
 }
 

@@ -1,6 +1,9 @@
 #include "bifctl/cycles/collocation_system.hpp"
 
 #include <cmath>
+#include <vector>
+
+#include "bifctl/linalg/fixed_dimension.hpp"
 
 namespace bifctl {
 
@@ -25,7 +28,10 @@ CollocationSystem::CollocationSystem(ModelPtr model, const OperatingPoint& base,
       base_(base),
       parameter_(parameter),
       n_(static_cast<int>(base.x.size())),
-      scheme_(CollocationScheme::Make(ncol)) {}
+      scheme_(CollocationScheme::Make(ncol)),
+      basis_rows_(scheme_.basis),
+      derivative_rows_(scheme_.basis_derivative),
+      norm_rows_(scheme_.norm_basis) {}
 
 OperatingPoint CollocationSystem::At(const Eigen::VectorXd& x, double mu) const {
   OperatingPoint at = base_;
@@ -34,162 +40,196 @@ OperatingPoint CollocationSystem::At(const Eigen::VectorXd& x, double mu) const 
   return at;
 }
 
-namespace {
-
-// x = sum_i weights[i] * node_i over the m + 1 nodes of an interval
-// (column-major n x (m + 1) starting at `nodes`).
-inline void Combination(const double* nodes, const double* weights, int count, int n, double* x) {
-  for (int q = 0; q < n; ++q) x[q] = 0.0;
-  for (int i = 0; i < count; ++i) {
-    const double w = weights[i];
-    const double* node = nodes + i * n;
-    for (int q = 0; q < n; ++q) x[q] += w * node[q];
-  }
-}
-
-}  // namespace
-
 bool CollocationSystem::Residual(const CycleState& y, Eigen::MatrixXd* collocation,
                                  Eigen::VectorXd* periodicity) const {
-  const PeriodicOrbit& o = y.orbit;
-  const int N = o.ntst(), m = scheme_.ncol, n = n_;
-  collocation->resize(m * n, N);
-  OperatingPoint at = At(Eigen::VectorXd::Zero(n), y.parameter);
-  Eigen::VectorXd f(n), du(n);
-  // Row-major copies of the basis (row k: the m + 1 weights).
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis =
-      scheme_.basis;
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> derivative =
-      scheme_.basis_derivative;
-  for (int j = 0; j < N; ++j) {
-    const double hT = (o.mesh[j + 1] - o.mesh[j]) * o.period;
-    const double* nodes = o.nodes.data() + static_cast<size_t>(j) * m * n;
-    double* out = collocation->col(j).data();
-    for (int k = 0; k < m; ++k) {
-      Combination(nodes, basis.row(k).data(), m + 1, n, at.x.data());
-      Combination(nodes, derivative.row(k).data(), m + 1, n, du.data());
-      model_->Evaluate(at.x.data(), at.p.data(), at.u.data(), f.data());
-      for (int q = 0; q < n; ++q) out[k * n + q] = du[q] - hT * f[q];
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const PeriodicOrbit& o = y.orbit;
+    const int N = o.ntst(), m = scheme_.ncol;
+    collocation->resize(m * n, N);
+    OperatingPoint at = At(Eigen::VectorXd::Zero(n), y.parameter);
+    Eigen::VectorXd f(n), du(n);
+    for (int j = 0; j < N; ++j) {
+      const double hT = (o.mesh[j + 1] - o.mesh[j]) * o.period;
+      const double* nodes = o.nodes.data() + static_cast<size_t>(j) * m * n;
+      double* out = collocation->col(j).data();
+      for (int k = 0; k < m; ++k) {
+        // u(zeta_k) and h u'(zeta_k) in one pass over the nodes.
+        const double* l = basis_rows_.row(k).data();
+        const double* dl = derivative_rows_.row(k).data();
+        double* x = at.x.data();
+        for (int q = 0; q < n; ++q) x[q] = l[0] * nodes[q], du[q] = dl[0] * nodes[q];
+        for (int i = 1; i <= m; ++i) {
+          const double* node = nodes + i * n;
+          for (int q = 0; q < n; ++q) x[q] += l[i] * node[q], du[q] += dl[i] * node[q];
+        }
+        model_->Evaluate(x, at.p.data(), at.u.data(), f.data());
+        for (int q = 0; q < n; ++q) out[k * n + q] = du[q] - hT * f[q];
+      }
     }
-  }
-  *periodicity = o.nodes.col(N * m) - o.nodes.col(0);
-  return collocation->allFinite();
+    *periodicity = o.nodes.col(N * m) - o.nodes.col(0);
+    return collocation->allFinite();
+  });
 }
 
 bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* solver) const {
-  const PeriodicOrbit& o = y.orbit;
-  const int N = o.ntst(), m = scheme_.ncol, n = n_;
-  if (solver->ntst() != N || solver->ncol() != m || solver->dimension() != n ||
-      solver->extra() != 2) {
-    *solver = CondensedSolver(n, N, m, 2);
-  }
-  OperatingPoint at = At(Eigen::VectorXd::Zero(n), y.parameter);
-  Eigen::VectorXd f(n);
-  Eigen::MatrixXd J(n, n + 1);
-  thread_local JacobianWorkspace workspace;
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis =
-      scheme_.basis;
-  const double T = o.period;
-  const int extra = solver->ExtraColumn();
-  std::vector<int> offset(m + 1);
-  for (int i = 0; i <= m; ++i) offset[i] = solver->BlockColumn(i);
-  bool finite = true;
-  for (int j = 0; j < N; ++j) {
-    const double h = o.mesh[j + 1] - o.mesh[j];
-    const double* nodes = o.nodes.data() + static_cast<size_t>(j) * m * n;
-    auto block = solver->Block(j);
-    const int cols = static_cast<int>(block.cols());
-    for (int k = 0; k < m; ++k) {
-      Combination(nodes, basis.row(k).data(), m + 1, n, at.x.data());
-      workspace.Evaluate(*model_, at.x.data(), at.p.data(), at.u.data(), parameter_, f.data(),
-                         J.data());
-      finite = finite && f.allFinite() && J.allFinite();
-      for (int q = 0; q < n; ++q) {
-        double* row = block.data() + static_cast<size_t>(k * n + q) * cols;
-        for (int i = 0; i <= m; ++i) {
-          const double dl = scheme_.basis_derivative(k, i);
-          const double hl = h * T * scheme_.basis(k, i);
-          double* cell = row + offset[i];
-          for (int p = 0; p < n; ++p) cell[p] = -hl * J(q, p);
-          cell[q] += dl;
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const PeriodicOrbit& o = y.orbit;
+    const int N = o.ntst(), m = scheme_.ncol;
+    if (solver->ntst() != N || solver->ncol() != m || solver->dimension() != n ||
+        solver->extra() != 2) {
+      *solver = CondensedSolver(n, N, m, 2);
+    }
+    OperatingPoint at = At(Eigen::VectorXd::Zero(n), y.parameter);
+    thread_local JacobianWorkspace workspace;
+    thread_local std::vector<double> work;
+    // f, [f_x f_mu] (column-major, as evaluated) and its transpose.
+    work.resize(static_cast<size_t>(n) + 2 * n * (n + 1) + 2 * (m + 1));
+    double* f = work.data();
+    double* J = f + n;
+    double* Jt = J + n * (n + 1);  // row q: d f_q / d (x, mu)
+    double* hl = Jt + n * (n + 1);
+    const double T = o.period;
+    const int extra = solver->ExtraColumn();
+    int offset[CollocationScheme::kMaxColumns + 1];
+    for (int i = 0; i <= m; ++i) offset[i] = solver->BlockColumn(i);
+    bool finite = true;
+    for (int j = 0; j < N; ++j) {
+      const double h = o.mesh[j + 1] - o.mesh[j];
+      const double* nodes = o.nodes.data() + static_cast<size_t>(j) * m * n;
+      auto block = solver->Block(j);
+      const int stride = static_cast<int>(block.outerStride());
+      for (int k = 0; k < m; ++k) {
+        const double* l = basis_rows_.row(k).data();
+        const double* dl = derivative_rows_.row(k).data();
+        double* x = at.x.data();
+        for (int q = 0; q < n; ++q) x[q] = l[0] * nodes[q];
+        for (int i = 1; i <= m; ++i)
+          for (int q = 0; q < n; ++q) x[q] += l[i] * nodes[i * n + q];
+        workspace.Evaluate(*model_, x, at.p.data(), at.u.data(), parameter_, f, J);
+        for (int q = 0; q < n; ++q)
+          for (int p = 0; p <= n; ++p) {
+            Jt[q * (n + 1) + p] = J[p * n + q];
+            finite = finite && std::isfinite(J[p * n + q]);
+          }
+        for (int i = 0; i <= m; ++i) hl[i] = h * T * l[i];
+        for (int q = 0; q < n; ++q) {
+          finite = finite && std::isfinite(f[q]);
+          double* row = block.data() + static_cast<size_t>(k * n + q) * stride;
+          const double* jq = Jt + q * (n + 1);
+          for (int i = 0; i <= m; ++i) {
+            double* cell = row + offset[i];
+            const double scale = -hl[i];
+            for (int p = 0; p < n; ++p) cell[p] = scale * jq[p];
+            cell[q] += dl[i];
+          }
+          row[extra] = -h * f[q];
+          row[extra + 1] = -(h * T) * jq[n];
         }
-        row[extra] = -h * f[q];
-        row[extra + 1] = -(h * T) * J(q, n);
       }
     }
-  }
-  if (!finite) return false;
-  return solver->Factor();
+    if (!finite) return false;
+    return solver->Factor();
+  });
 }
 
 Eigen::MatrixXd CollocationSystem::PhaseRow(const PeriodicOrbit& reference) const {
-  const int N = reference.ntst(), m = scheme_.ncol, n = n_;
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, reference.node_count());
-  // c_i += sum_k w_k l_i(zeta_k) u_ref'(zeta_k) h, with h u_ref' = nodes l'.
-  Eigen::VectorXd derivative(n);
-  for (int j = 0; j < N; ++j) {
-    const double* nodes = reference.nodes.data() + static_cast<size_t>(j) * m * n;
-    double* out = c.data() + static_cast<size_t>(j) * m * n;
-    for (int k = 0; k < m; ++k) {
-      derivative.setZero();
-      for (int i = 0; i <= m; ++i) {
-        const double d = scheme_.basis_derivative(k, i);
-        for (int q = 0; q < n; ++q) derivative[q] += d * nodes[i * n + q];
-      }
-      for (int i = 0; i <= m; ++i) {
-        const double w = scheme_.gauss_weights[k] * scheme_.basis(k, i);
-        for (int q = 0; q < n; ++q) out[i * n + q] += w * derivative[q];
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const int N = reference.ntst(), m = scheme_.ncol;
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, reference.node_count());
+    // c_i += sum_k w_k l_i(zeta_k) u_ref'(zeta_k) h, with h u_ref' = nodes l'.
+    double derivative[64];
+    std::vector<double> heap;
+    double* du = derivative;
+    if (n > 64) {
+      heap.resize(n);
+      du = heap.data();
+    }
+    for (int j = 0; j < N; ++j) {
+      const double* nodes = reference.nodes.data() + static_cast<size_t>(j) * m * n;
+      double* out = c.data() + static_cast<size_t>(j) * m * n;
+      for (int k = 0; k < m; ++k) {
+        const double* dl = derivative_rows_.row(k).data();
+        const double* l = basis_rows_.row(k).data();
+        for (int q = 0; q < n; ++q) du[q] = dl[0] * nodes[q];
+        for (int i = 1; i <= m; ++i)
+          for (int q = 0; q < n; ++q) du[q] += dl[i] * nodes[i * n + q];
+        const double w = scheme_.gauss_weights[k];
+        for (int i = 0; i <= m; ++i) {
+          const double wl = w * l[i];
+          for (int q = 0; q < n; ++q) out[i * n + q] += wl * du[q];
+        }
       }
     }
-  }
-  return c;
+    return c;
+  });
 }
 
 Eigen::MatrixXd CollocationSystem::InnerProductRow(const PeriodicOrbit& direction) const {
-  const int N = direction.ntst(), m = scheme_.ncol, n = n_;
-  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, direction.node_count());
-  Eigen::VectorXd value(n);
-  for (int j = 0; j < N; ++j) {
-    const double h = direction.mesh[j + 1] - direction.mesh[j];
-    const double* nodes = direction.nodes.data() + static_cast<size_t>(j) * m * n;
-    double* out = c.data() + static_cast<size_t>(j) * m * n;
-    for (int k = 0; k <= m; ++k) {
-      value.setZero();
-      for (int i = 0; i <= m; ++i) {
-        const double l = scheme_.norm_basis(k, i);
-        for (int q = 0; q < n; ++q) value[q] += l * nodes[i * n + q];
-      }
-      for (int i = 0; i <= m; ++i) {
-        const double w = h * scheme_.norm_weights[k] * scheme_.norm_basis(k, i);
-        for (int q = 0; q < n; ++q) out[i * n + q] += w * value[q];
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const int N = direction.ntst(), m = scheme_.ncol;
+    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, direction.node_count());
+    double buffer[64];
+    std::vector<double> heap;
+    double* value = buffer;
+    if (n > 64) {
+      heap.resize(n);
+      value = heap.data();
+    }
+    for (int j = 0; j < N; ++j) {
+      const double h = direction.mesh[j + 1] - direction.mesh[j];
+      const double* nodes = direction.nodes.data() + static_cast<size_t>(j) * m * n;
+      double* out = c.data() + static_cast<size_t>(j) * m * n;
+      for (int k = 0; k <= m; ++k) {
+        const double* l = norm_rows_.row(k).data();
+        for (int q = 0; q < n; ++q) value[q] = l[0] * nodes[q];
+        for (int i = 1; i <= m; ++i)
+          for (int q = 0; q < n; ++q) value[q] += l[i] * nodes[i * n + q];
+        const double hw = h * scheme_.norm_weights[k];
+        for (int i = 0; i <= m; ++i) {
+          const double w = hw * l[i];
+          for (int q = 0; q < n; ++q) out[i * n + q] += w * value[q];
+        }
       }
     }
-  }
-  return c;
+    return c;
+  });
 }
 
 double CollocationSystem::InnerProduct(const PeriodicOrbit& a, const PeriodicOrbit& b) const {
-  const int N = a.ntst(), m = scheme_.ncol, n = n_;
-  double sum = 0.0;
-  for (int j = 0; j < N; ++j) {
-    const double h = a.mesh[j + 1] - a.mesh[j];
-    const double* na = a.nodes.data() + static_cast<size_t>(j) * m * n;
-    const double* nb = b.nodes.data() + static_cast<size_t>(j) * m * n;
-    for (int k = 0; k <= m; ++k) {
-      double dot = 0.0;
-      for (int q = 0; q < n; ++q) {
-        double va = 0.0, vb = 0.0;
-        for (int i = 0; i <= m; ++i) {
-          const double l = scheme_.norm_basis(k, i);
-          va += l * na[i * n + q];
-          vb += l * nb[i * n + q];
-        }
-        dot += va * vb;
-      }
-      sum += h * scheme_.norm_weights[k] * dot;
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const int N = a.ntst(), m = scheme_.ncol;
+    double buffer[128];
+    std::vector<double> heap;
+    double* va = buffer;
+    if (n > 64) {
+      heap.resize(2 * n);
+      va = heap.data();
     }
-  }
-  return sum;
+    double* vb = va + n;
+    double sum = 0.0;
+    for (int j = 0; j < N; ++j) {
+      const double h = a.mesh[j + 1] - a.mesh[j];
+      const double* na = a.nodes.data() + static_cast<size_t>(j) * m * n;
+      const double* nb = b.nodes.data() + static_cast<size_t>(j) * m * n;
+      double interval = 0.0;
+      for (int k = 0; k <= m; ++k) {
+        const double* l = norm_rows_.row(k).data();
+        for (int q = 0; q < n; ++q) va[q] = l[0] * na[q], vb[q] = l[0] * nb[q];
+        for (int i = 1; i <= m; ++i)
+          for (int q = 0; q < n; ++q) va[q] += l[i] * na[i * n + q], vb[q] += l[i] * nb[i * n + q];
+        double dot = 0.0;
+        for (int q = 0; q < n; ++q) dot += va[q] * vb[q];
+        interval += scheme_.norm_weights[k] * dot;
+      }
+      sum += h * interval;
+    }
+    return sum;
+  });
 }
 
 double Apply(const Eigen::MatrixXd& coefficients, const Eigen::MatrixXd& nodes) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bifctl/linalg/fixed_dimension.hpp"
+
 namespace bifctl {
 
 CondensedSolver::CondensedSolver(int dimension, int ntst, int ncol, int extra)
@@ -10,7 +12,9 @@ CondensedSolver::CondensedSolver(int dimension, int ntst, int ncol, int extra)
   rows_ = ncol_ * n_;
   cols_ = (ncol_ + 1) * n_ + e_;
   interior_ = (ncol_ - 1) * n_;
-  blocks_.assign(static_cast<size_t>(ntst_) * rows_ * cols_, 0.0);
+  stride_ = (cols_ + kChunk - 1) / kChunk * kChunk;
+  blocks_.assign(static_cast<size_t>(ntst_) * rows_ * stride_, 0.0);
+  lower_.assign(static_cast<size_t>(interior_) * rows_, 0.0);
   pivots_.assign(static_cast<size_t>(ntst_) * interior_, 0);
   inverse_pivots_.assign(static_cast<size_t>(ntst_) * interior_, 0.0);
   stage2_cols_ = 3 * n_ + e_;
@@ -22,162 +26,206 @@ CondensedSolver::CondensedSolver(int dimension, int ntst, int ncol, int extra)
   border_interval_.assign(static_cast<size_t>(ntst_) * e_ * interior_, 0.0);
   border_mesh_.assign(static_cast<size_t>(ntst_) * e_ * n_, 0.0);
   beta_.assign(static_cast<size_t>(ntst_ + 1) * n_, 0.0);
-  lower_.assign(static_cast<size_t>(ntst_) * interior_ * rows_, 0.0);
   border_start_.assign(static_cast<size_t>(e_) * n_, 0.0);
   border_end_.assign(static_cast<size_t>(e_) * n_, 0.0);
   border_fill_.assign(static_cast<size_t>(e_) * e_, 0.0);
   row_ready_.assign(e_, 0);
 }
 
-Eigen::Map<CondensedSolver::RowMatrix> CondensedSolver::Block(int j) {
+CondensedSolver::BlockMap CondensedSolver::Block(int j) {
   factored_ = bordered_ = false;
   std::fill(row_ready_.begin(), row_ready_.end(), 0);
-  return Eigen::Map<RowMatrix>(&blocks_[static_cast<size_t>(j) * rows_ * cols_], rows_, cols_);
+  return BlockMap(&blocks_[static_cast<size_t>(j) * rows_ * stride_], rows_, cols_,
+                  Eigen::OuterStride<>(stride_));
 }
 
 namespace {
 
-// row[from, to) -= l * pivot[from, to)
-inline void Axpy(double* __restrict row, const double* __restrict pivot, double l, int from,
-                 int to) {
-  for (int q = from; q < to; ++q) row[q] -= l * pivot[q];
+// acc -+ a b, fused into one rounding where the processor has fused
+// multiply-adds (native builds), two roundings otherwise.
+inline double MulSub(double acc, double a, double b) {
+#if defined(__FMA__)
+  return std::fma(-a, b, acc);
+#else
+  return acc - a * b;
+#endif
+}
+inline double MulAdd(double acc, double a, double b) {
+#if defined(__FMA__)
+  return std::fma(a, b, acc);
+#else
+  return acc + a * b;
+#endif
+}
+
+// row[q] -= l * pivot[q] on whole chunks, from the one holding `from` to
+// `to` (a multiple of kChunk), so that the loop has no remainder and
+// vectorizes to full registers.
+template <int kChunk>
+inline void ChunkAxpy(double* __restrict row, const double* __restrict pivot, double l, int from,
+                      int to) {
+  for (int q = from / kChunk * kChunk; q < to; q += kChunk)
+    for (int v = 0; v < kChunk; ++v) row[q + v] = MulSub(row[q + v], l, pivot[q + v]);
+}
+
+// sum_q a[q] b[q] over whole chunks from the one holding `from` to `to` (a
+// multiple of kChunk), in kChunk partial sums that vectorize; the caller
+// makes the entries of b outside the wanted range zero.
+template <int kChunk>
+inline double ChunkDot(const double* __restrict a, const double* __restrict b, int from, int to) {
+  double partial[kChunk] = {};
+  for (int q = from / kChunk * kChunk; q < to; q += kChunk)
+    for (int v = 0; v < kChunk; ++v) partial[v] = MulAdd(partial[v], a[q + v], b[q + v]);
+  double sum = 0.0;
+  for (int v = 0; v < kChunk; ++v) sum += partial[v];
+  return sum;
 }
 
 }  // namespace
 
 bool CondensedSolver::Factor() {
-  factored_ = bordered_ = false;
-  std::fill(row_ready_.begin(), row_ready_.end(), 0);
-  const int n = n_, cols = cols_, ni = interior_;
-  // Stage 1: LU with partial pivoting on the interior columns (the first ni)
-  // of each block; whole rows are swapped (as LAPACK getrf does) and the
-  // multipliers stored in the eliminated positions.
-  for (int j = 0; j < ntst_; ++j) {
-    double* B = &blocks_[static_cast<size_t>(j) * rows_ * cols];
-    int* piv = &pivots_[static_cast<size_t>(j) * ni];
-    double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
-    for (int k = 0; k < ni; ++k) {
-      int p = k;
-      double best = std::abs(B[k * cols + k]);
-      for (int r = k + 1; r < rows_; ++r) {
-        const double v = std::abs(B[r * cols + k]);
-        if (v > best) {
-          best = v;
-          p = r;
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    factored_ = bordered_ = false;
+    std::fill(row_ready_.begin(), row_ready_.end(), 0);
+    const int stride = stride_, ni = interior_;
+    // Stage 1: LU with partial pivoting on the interior columns (the first ni)
+    // of each block; whole rows are swapped, as LAPACK getrf does. Row updates
+    // run over whole chunks from the chunk holding column k + 1, so they also
+    // overwrite a few eliminated positions; the multipliers are therefore
+    // kept aside (lower_, swapped with their rows) and stored in the
+    // eliminated positions at the end.
+    double* L = lower_.data();  // L[k * rows_ + r]
+    for (int j = 0; j < ntst_; ++j) {
+      double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride];
+      int* piv = &pivots_[static_cast<size_t>(j) * ni];
+      double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
+      for (int k = 0; k < ni; ++k) {
+        int p = k;
+        double best = std::abs(B[k * stride + k]);
+        for (int r = k + 1; r < rows_; ++r) {
+          const double v = std::abs(B[r * stride + k]);
+          if (v > best) {
+            best = v;
+            p = r;
+          }
+        }
+        if (!(best > 0.0)) return false;
+        piv[k] = p;
+        if (p != k) {
+          std::swap_ranges(B + k * stride, B + (k + 1) * stride, B + p * stride);
+          for (int c = 0; c < k; ++c) std::swap(L[c * rows_ + k], L[c * rows_ + p]);
+        }
+        const double* pivot_row = B + k * stride;
+        const double inverse = 1.0 / pivot_row[k];
+        inv[k] = inverse;
+        double* multipliers = L + k * rows_;
+        for (int r = k + 1; r < rows_; ++r) {
+          double* row = B + r * stride;
+          const double l = row[k] * inverse;
+          multipliers[r] = l;
+          if (l != 0.0) ChunkAxpy<kChunk>(row, pivot_row, l, k + 1, stride);
         }
       }
-      if (!(best > 0.0)) return false;
-      piv[k] = p;
-      if (p != k) std::swap_ranges(B + k * cols, B + (k + 1) * cols, B + p * cols);
-      const double* pivot_row = B + k * cols;
-      const double inverse = 1.0 / pivot_row[k];
-      inv[k] = inverse;
-      for (int r = k + 1; r < rows_; ++r) {
-        double* row = B + r * cols;
-        const double l = row[k] * inverse;
-        row[k] = l;
-        if (l != 0.0) Axpy(row, pivot_row, l, k + 1, cols);
-      }
+      for (int k = 0; k < ni; ++k)
+        for (int r = k + 1; r < rows_; ++r) B[r * stride + k] = L[k * rows_ + r];
     }
-    // L by columns (after all row swaps), for the forward sweeps.
-    double* L = &lower_[static_cast<size_t>(j) * ni * rows_];
-    for (int k = 0; k < ni; ++k)
-      for (int r = k + 1; r < rows_; ++r) L[k * rows_ + r] = B[r * cols + k];
-  }
-  // Stage 2: eliminate x_1 .. x_{N-1} by Householder QR of [F; A_k]. The
-  // running relation E x_0 + F x_k + G p = g lives in the top rows of the
-  // next workspace.
-  const int wc = stage2_cols_;
-  auto condensed = [&](int j, int r) {
-    return &blocks_[static_cast<size_t>(j) * rows_ * cols + static_cast<size_t>(ni + r) * cols];
-  };
-  // Running E, F, G (row-major n x (2n + e): E | F | G).
-  std::vector<double> running(static_cast<size_t>(n) * (2 * n + e_));
-  const int rc = 2 * n + e_;
-  for (int r = 0; r < n; ++r) {
-    const double* c = condensed(0, r);
-    for (int q = 0; q < n; ++q) {
-      running[r * rc + q] = c[ni + q];
-      running[r * rc + n + q] = c[ni + n + q];
-    }
-    for (int q = 0; q < e_; ++q) running[r * rc + 2 * n + q] = c[ni + 2 * n + q];
-  }
-  for (int k = 1; k < ntst_; ++k) {
-    double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
-    double* head = &stage2_head_[static_cast<size_t>(k - 1) * n];
-    double* tau = &stage2_tau_[static_cast<size_t>(k - 1) * n];
-    // Columns: x_k (n) | x_0 (n) | x_{k+1} (n) | extra (e).
+    // Stage 2: eliminate x_1 .. x_{N-1} by Householder QR of [F; A_k]. The
+    // running relation E x_0 + F x_k + G p = g lives in the top rows of the
+    // next workspace.
+    const int wc = stage2_cols_;
+    auto condensed = [&](int j, int r) {
+      return &blocks_[static_cast<size_t>(j) * rows_ * stride +
+                      static_cast<size_t>(ni + r) * stride];
+    };
+    // Running E, F, G (row-major n x (2n + e): E | F | G).
+    std::vector<double> running(static_cast<size_t>(n) * (2 * n + e_));
+    const int rc = 2 * n + e_;
     for (int r = 0; r < n; ++r) {
-      double* top = W + r * wc;
-      double* bottom = W + (n + r) * wc;
-      const double* run = &running[r * rc];
-      const double* c = condensed(k, r);
+      const double* c = condensed(0, r);
       for (int q = 0; q < n; ++q) {
-        top[q] = run[n + q];  // F
-        top[n + q] = run[q];  // E
-        top[2 * n + q] = 0.0;
-        bottom[q] = c[ni + q];  // A_k
-        bottom[n + q] = 0.0;
-        bottom[2 * n + q] = c[ni + n + q];  // B_k
+        running[r * rc + q] = c[ni + q];
+        running[r * rc + n + q] = c[ni + n + q];
       }
-      for (int q = 0; q < e_; ++q) {
-        top[3 * n + q] = run[2 * n + q];        // G
-        bottom[3 * n + q] = c[ni + 2 * n + q];  // P_k
+      for (int q = 0; q < e_; ++q) running[r * rc + 2 * n + q] = c[ni + 2 * n + q];
+    }
+    for (int k = 1; k < ntst_; ++k) {
+      double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
+      double* head = &stage2_head_[static_cast<size_t>(k - 1) * n];
+      double* tau = &stage2_tau_[static_cast<size_t>(k - 1) * n];
+      // Columns: x_k (n) | x_0 (n) | x_{k+1} (n) | extra (e).
+      for (int r = 0; r < n; ++r) {
+        double* top = W + r * wc;
+        double* bottom = W + (n + r) * wc;
+        const double* run = &running[r * rc];
+        const double* c = condensed(k, r);
+        for (int q = 0; q < n; ++q) {
+          top[q] = run[n + q];  // F
+          top[n + q] = run[q];  // E
+          top[2 * n + q] = 0.0;
+          bottom[q] = c[ni + q];  // A_k
+          bottom[n + q] = 0.0;
+          bottom[2 * n + q] = c[ni + n + q];  // B_k
+        }
+        for (int q = 0; q < e_; ++q) {
+          top[3 * n + q] = run[2 * n + q];        // G
+          bottom[3 * n + q] = c[ni + 2 * n + q];  // P_k
+        }
+      }
+      for (int c = 0; c < n; ++c) {
+        double norm2 = 0.0;
+        for (int r = c; r < 2 * n; ++r) norm2 += W[r * wc + c] * W[r * wc + c];
+        const double norm = std::sqrt(norm2);
+        if (!(norm > 0.0)) return false;
+        const double x0 = W[c * wc + c];
+        const double alpha = x0 > 0 ? -norm : norm;
+        head[c] = x0 - alpha;
+        tau[c] = 1.0 / (alpha * (alpha - x0));
+        // s_q = tau (head W[c][q] + sum_r W[r][c] W[r][q]) for all q > c.
+        double s[64];
+        double* sums = wc <= 64 ? s : new double[wc];
+        for (int q = c + 1; q < wc; ++q) sums[q] = head[c] * W[c * wc + q];
+        for (int r = c + 1; r < 2 * n; ++r) {
+          const double v = W[r * wc + c];
+          if (v == 0.0) continue;
+          const double* row = W + r * wc;
+          for (int q = c + 1; q < wc; ++q) sums[q] += v * row[q];
+        }
+        for (int q = c + 1; q < wc; ++q) sums[q] *= tau[c];
+        for (int q = c + 1; q < wc; ++q) W[c * wc + q] -= sums[q] * head[c];
+        for (int r = c + 1; r < 2 * n; ++r) {
+          const double v = W[r * wc + c];
+          if (v == 0.0) continue;
+          double* row = W + r * wc;
+          for (int q = c + 1; q < wc; ++q) row[q] -= sums[q] * v;
+        }
+        if (sums != s) delete[] sums;
+        W[c * wc + c] = alpha;
+        stage2_inverse_[static_cast<size_t>(k - 1) * n + c] = 1.0 / alpha;
+      }
+      for (int r = 0; r < n; ++r) {
+        const double* bottom = W + (n + r) * wc;
+        double* run = &running[r * rc];
+        for (int q = 0; q < n; ++q) {
+          run[q] = bottom[n + q];
+          run[n + q] = bottom[2 * n + q];
+        }
+        for (int q = 0; q < e_; ++q) run[2 * n + q] = bottom[3 * n + q];
       }
     }
-    for (int c = 0; c < n; ++c) {
-      double norm2 = 0.0;
-      for (int r = c; r < 2 * n; ++r) norm2 += W[r * wc + c] * W[r * wc + c];
-      const double norm = std::sqrt(norm2);
-      if (!(norm > 0.0)) return false;
-      const double x0 = W[c * wc + c];
-      const double alpha = x0 > 0 ? -norm : norm;
-      head[c] = x0 - alpha;
-      tau[c] = 1.0 / (alpha * (alpha - x0));
-      // s_q = tau (head W[c][q] + sum_r W[r][c] W[r][q]) for all q > c.
-      double s[64];
-      double* sums = wc <= 64 ? s : new double[wc];
-      for (int q = c + 1; q < wc; ++q) sums[q] = head[c] * W[c * wc + q];
-      for (int r = c + 1; r < 2 * n; ++r) {
-        const double v = W[r * wc + c];
-        if (v == 0.0) continue;
-        const double* row = W + r * wc;
-        for (int q = c + 1; q < wc; ++q) sums[q] += v * row[q];
-      }
-      for (int q = c + 1; q < wc; ++q) sums[q] *= tau[c];
-      for (int q = c + 1; q < wc; ++q) W[c * wc + q] -= sums[q] * head[c];
-      for (int r = c + 1; r < 2 * n; ++r) {
-        const double v = W[r * wc + c];
-        if (v == 0.0) continue;
-        double* row = W + r * wc;
-        for (int q = c + 1; q < wc; ++q) row[q] -= sums[q] * v;
-      }
-      if (sums != s) delete[] sums;
-      W[c * wc + c] = alpha;
-      stage2_inverse_[static_cast<size_t>(k - 1) * n + c] = 1.0 / alpha;
-    }
+    e_final_.resize(n, n);
+    f_final_.resize(n, n);
+    g_final_.resize(n, e_);
     for (int r = 0; r < n; ++r) {
-      const double* bottom = W + (n + r) * wc;
-      double* run = &running[r * rc];
       for (int q = 0; q < n; ++q) {
-        run[q] = bottom[n + q];
-        run[n + q] = bottom[2 * n + q];
+        e_final_(r, q) = running[r * rc + q];
+        f_final_(r, q) = running[r * rc + n + q];
       }
-      for (int q = 0; q < e_; ++q) run[2 * n + q] = bottom[3 * n + q];
+      for (int q = 0; q < e_; ++q) g_final_(r, q) = running[r * rc + 2 * n + q];
     }
-  }
-  e_final_.resize(n, n);
-  f_final_.resize(n, n);
-  g_final_.resize(n, e_);
-  for (int r = 0; r < n; ++r) {
-    for (int q = 0; q < n; ++q) {
-      e_final_(r, q) = running[r * rc + q];
-      f_final_(r, q) = running[r * rc + n + q];
-    }
-    for (int q = 0; q < e_; ++q) g_final_(r, q) = running[r * rc + 2 * n + q];
-  }
-  factored_ = e_final_.allFinite() && f_final_.allFinite() && g_final_.allFinite();
-  return factored_;
+    factored_ = e_final_.allFinite() && f_final_.allFinite() && g_final_.allFinite();
+    return factored_;
+  });
 }
 
 bool CondensedSolver::SetBorders(const std::vector<Eigen::MatrixXd>& border_nodes,
@@ -187,71 +235,75 @@ bool CondensedSolver::SetBorders(const std::vector<Eigen::MatrixXd>& border_node
 }
 
 void CondensedSolver::SetBorderRow(int b, const Eigen::MatrixXd& coefficients) {
-  bordered_ = false;
-  row_ready_[b] = 0;
-  if (!factored_) return;
-  const int n = n_, cols = cols_, m = ncol_, ni = interior_, e = e_;
-  // beta_ (row k at k n): the row's coefficients of mesh point k.
-  double* beta = beta_.data();
-  for (int k = 0; k <= ntst_; ++k)
-    for (int q = 0; q < n; ++q) beta[k * n + q] = coefficients(q, k * m);
-  double* fill = &border_fill_[static_cast<size_t>(b) * e];
-  std::fill(fill, fill + e, 0.0);
-  // Stage 1: eliminate the interior-node coefficients with the U rows.
-  double stack_row[256];
-  std::vector<double> heap_row;
-  double* row = stack_row;
-  if (cols > 256) {
-    heap_row.resize(cols);
-    row = heap_row.data();
-  }
-  for (int j = 0; j < ntst_; ++j) {
-    const double* B = &blocks_[static_cast<size_t>(j) * rows_ * cols];
-    const double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
-    double* W = &border_interval_[static_cast<size_t>(j) * e * ni + static_cast<size_t>(b) * ni];
-    const double* source = coefficients.data() + static_cast<size_t>(j * m + 1) * n;
-    std::copy(source, source + ni, row);
-    std::fill(row + ni, row + cols, 0.0);
-    for (int k = 0; k < ni; ++k) {
-      const double w = row[k] * inv[k];
-      W[k] = w;
-      if (w != 0.0) Axpy(row, B + k * cols, w, k + 1, cols);
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    bordered_ = false;
+    row_ready_[b] = 0;
+    if (!factored_) return;
+    const int stride = stride_, m = ncol_, ni = interior_, e = e_;
+    // beta_ (row k at k n): the row's coefficients of mesh point k.
+    double* beta = beta_.data();
+    for (int k = 0; k <= ntst_; ++k)
+      for (int q = 0; q < n; ++q) beta[k * n + q] = coefficients(q, k * m);
+    double* fill = &border_fill_[static_cast<size_t>(b) * e];
+    std::fill(fill, fill + e, 0.0);
+    // Stage 1: eliminate the interior-node coefficients with the U rows.
+    alignas(32) double stack_row[256];
+    std::vector<double> heap_row;
+    double* row = stack_row;
+    if (stride > 256) {
+      heap_row.resize(stride);
+      row = heap_row.data();
     }
-    for (int q = 0; q < n; ++q) {
-      beta[j * n + q] += row[ni + q];
-      beta[(j + 1) * n + q] += row[ni + n + q];
-    }
-    for (int q = 0; q < e; ++q) fill[q] += row[ni + 2 * n + q];
-  }
-  // Stage 2: eliminate the mesh-point coefficients with the R rows.
-  const int wc = stage2_cols_;
-  double* b0 = beta;
-  for (int k = 1; k < ntst_; ++k) {
-    const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
-    const double* inv = &stage2_inverse_[static_cast<size_t>(k - 1) * n];
-    double* v = &border_mesh_[static_cast<size_t>(k) * e * n + static_cast<size_t>(b) * n];
-    // V R = beta_k (R upper triangular): forward substitution.
-    const double* bk = beta + k * n;
-    for (int q = 0; q < n; ++q) {
-      double s = bk[q];
-      for (int r = 0; r < q; ++r) s -= v[r] * W[r * wc + q];
-      v[q] = s * inv[q];
-    }
-    double* bnext = beta + (k + 1) * n;
-    for (int r = 0; r < n; ++r) {
-      const double vr = v[r];
-      if (vr == 0.0) continue;
-      const double* top = W + r * wc;
-      for (int q = 0; q < n; ++q) {
-        b0[q] -= vr * top[n + q];
-        bnext[q] -= vr * top[2 * n + q];
+    for (int j = 0; j < ntst_; ++j) {
+      const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride];
+      const double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
+      double* W = &border_interval_[static_cast<size_t>(j) * e * ni + static_cast<size_t>(b) * ni];
+      const double* source = coefficients.data() + static_cast<size_t>(j * m + 1) * n;
+      std::copy(source, source + ni, row);
+      std::fill(row + ni, row + stride, 0.0);
+      for (int k = 0; k < ni; ++k) {
+        // Entries before k + 1 are spent; chunks may overwrite them.
+        const double w = row[k] * inv[k];
+        W[k] = w;
+        if (w != 0.0) ChunkAxpy<kChunk>(row, B + k * stride, w, k + 1, stride);
       }
-      for (int q = 0; q < e; ++q) fill[q] -= vr * top[3 * n + q];
+      for (int q = 0; q < n; ++q) {
+        beta[j * n + q] += row[ni + q];
+        beta[(j + 1) * n + q] += row[ni + n + q];
+      }
+      for (int q = 0; q < e; ++q) fill[q] += row[ni + 2 * n + q];
     }
-  }
-  std::copy(beta, beta + n, &border_start_[static_cast<size_t>(b) * n]);
-  std::copy(beta + ntst_ * n, beta + (ntst_ + 1) * n, &border_end_[static_cast<size_t>(b) * n]);
-  row_ready_[b] = 1;
+    // Stage 2: eliminate the mesh-point coefficients with the R rows.
+    const int wc = stage2_cols_;
+    double* b0 = beta;
+    for (int k = 1; k < ntst_; ++k) {
+      const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
+      const double* inv = &stage2_inverse_[static_cast<size_t>(k - 1) * n];
+      double* v = &border_mesh_[static_cast<size_t>(k) * e * n + static_cast<size_t>(b) * n];
+      // V R = beta_k (R upper triangular): forward substitution.
+      const double* bk = beta + k * n;
+      for (int q = 0; q < n; ++q) {
+        double s = bk[q];
+        for (int r = 0; r < q; ++r) s -= v[r] * W[r * wc + q];
+        v[q] = s * inv[q];
+      }
+      double* bnext = beta + (k + 1) * n;
+      for (int r = 0; r < n; ++r) {
+        const double vr = v[r];
+        if (vr == 0.0) continue;
+        const double* top = W + r * wc;
+        for (int q = 0; q < n; ++q) {
+          b0[q] -= vr * top[n + q];
+          bnext[q] -= vr * top[2 * n + q];
+        }
+        for (int q = 0; q < e; ++q) fill[q] -= vr * top[3 * n + q];
+      }
+    }
+    std::copy(beta, beta + n, &border_start_[static_cast<size_t>(b) * n]);
+    std::copy(beta + ntst_ * n, beta + (ntst_ + 1) * n, &border_end_[static_cast<size_t>(b) * n]);
+    row_ready_[b] = 1;
+  });
 }
 
 bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
@@ -282,128 +334,155 @@ bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
 }
 
 void CondensedSolver::ForwardInterval(int j, double* rhs) const {
-  const double* L = &lower_[static_cast<size_t>(j) * interior_ * rows_];
+  // L is stored in place below the diagonal of the block's first columns:
+  // after the row interchanges, row r of L y = rhs is a dot product of row r
+  // of the block with the y_k (k < min(r, ni)) found so far. Those are kept
+  // in a zero-padded copy, so that every dot product runs over whole chunks
+  // (the entries not yet found, or past ni, count as zero).
+  const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride_];
   const int* piv = &pivots_[static_cast<size_t>(j) * interior_];
-  for (int k = 0; k < interior_; ++k)
+  const int ni = interior_;
+  for (int k = 0; k < ni; ++k)
     if (piv[k] != k) std::swap(rhs[k], rhs[piv[k]]);
-  for (int k = 0; k < interior_; ++k) {
-    const double v = rhs[k];
-    if (v == 0.0) continue;
-    const double* column = L + k * rows_;
-    for (int r = k + 1; r < rows_; ++r) rhs[r] -= column[r] * v;
+  alignas(32) double stack[256];
+  std::vector<double> heap;
+  double* y = stack;
+  if (stride_ > 256) {
+    heap.resize(stride_);
+    y = heap.data();
+  }
+  std::fill(y, y + stride_, 0.0);
+  y[0] = rhs[0];
+  for (int r = 1; r < rows_; ++r) {
+    const int count = std::min(r, ni);
+    const double s = rhs[r] - ChunkDot<kChunk>(B + r * stride_, y, 0, RoundUp(count));
+    rhs[r] = s;
+    if (r < ni) y[r] = s;
   }
 }
 
 void CondensedSolver::BackInterval(int j, const double* rhs, const double* x_left,
                                    const double* x_right, const double* extra,
                                    double* interior) const {
-  const double* B = &blocks_[static_cast<size_t>(j) * rows_ * cols_];
+  const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride_];
   const double* inv = &inverse_pivots_[static_cast<size_t>(j) * interior_];
   const int n = n_, ni = interior_;
-  // The known part first (independent rows), then the triangular solve.
-  for (int k = 0; k < ni; ++k) {
-    const double* row = B + k * cols_ + ni;
-    double s = rhs[k];
-    for (int q = 0; q < n; ++q) s -= row[q] * x_left[q] + row[n + q] * x_right[q];
-    for (int q = 0; q < e_; ++q) s -= row[2 * n + q] * extra[q];
-    interior[k] = s;
+  // All unknowns of the interval in the order of the block's columns
+  // (interior nodes, x_left, x_right, extra), zero-padded to the stride; the
+  // interior ones are zero until found, so that row k's dot product runs
+  // over whole chunks from the one holding column k + 1.
+  alignas(32) double stack[256];
+  std::vector<double> heap;
+  double* w = stack;
+  if (stride_ > 256) {
+    heap.resize(stride_);
+    w = heap.data();
   }
+  std::fill(w, w + stride_, 0.0);
+  std::copy(x_left, x_left + n, w + ni);
+  std::copy(x_right, x_right + n, w + ni + n);
+  std::copy(extra, extra + e_, w + ni + 2 * n);
   for (int k = ni - 1; k >= 0; --k) {
-    const double* row = B + k * cols_;
-    double s = interior[k];
-    for (int q = k + 1; q < ni; ++q) s -= row[q] * interior[q];
-    interior[k] = s * inv[k];
+    const double s = rhs[k] - ChunkDot<kChunk>(B + k * stride_, w, k + 1, stride_);
+    w[k] = s * inv[k];
   }
+  std::copy(w, w + ni, interior);
 }
 
 void CondensedSolver::BackMeshPoint(int k, const double* t, const double* x0, const double* x_next,
                                     const double* extra, double* xk) const {
-  const int n = n_, wc = stage2_cols_;
-  const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
-  const double* inv = &stage2_inverse_[static_cast<size_t>(k - 1) * n];
-  for (int r = 0; r < n; ++r) {
-    const double* top = W + r * wc;
-    double s = t[r];
-    for (int q = 0; q < n; ++q) s -= top[n + q] * x0[q] + top[2 * n + q] * x_next[q];
-    for (int q = 0; q < e_; ++q) s -= top[3 * n + q] * extra[q];
-    xk[r] = s;
-  }
-  for (int r = n - 1; r >= 0; --r) {
-    const double* top = W + r * wc;
-    double s = xk[r];
-    for (int q = r + 1; q < n; ++q) s -= top[q] * xk[q];
-    xk[r] = s * inv[r];
-  }
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    const int wc = stage2_cols_;
+    const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
+    const double* inv = &stage2_inverse_[static_cast<size_t>(k - 1) * n];
+    for (int r = 0; r < n; ++r) {
+      const double* top = W + r * wc;
+      double s = t[r];
+      for (int q = 0; q < n; ++q) s -= top[n + q] * x0[q] + top[2 * n + q] * x_next[q];
+      for (int q = 0; q < e_; ++q) s -= top[3 * n + q] * extra[q];
+      xk[r] = s;
+    }
+    for (int r = n - 1; r >= 0; --r) {
+      const double* top = W + r * wc;
+      double s = xk[r];
+      for (int q = r + 1; q < n; ++q) s -= top[q] * xk[q];
+      xk[r] = s * inv[r];
+    }
+  });
 }
 
 bool CondensedSolver::Solve(const Eigen::MatrixXd& rhs_collocation,
                             const Eigen::VectorXd& rhs_periodicity,
                             const Eigen::VectorXd& rhs_border, Eigen::MatrixXd* nodes,
                             Eigen::VectorXd* extra) const {
-  if (!bordered_) return false;
-  const int n = n_, m = ncol_, wc = stage2_cols_, ni = interior_;
-  Eigen::MatrixXd& rhs = rhs_work_;
-  rhs = rhs_collocation;
-  Eigen::VectorXd rb = rhs_border;
-  for (int j = 0; j < ntst_; ++j) {
-    double* r = rhs.col(j).data();
-    ForwardInterval(j, r);
-    const double* W = &border_interval_[static_cast<size_t>(j) * e_ * ni];
-    for (int b = 0; b < e_; ++b) {
-      double s = 0.0;
-      for (int k = 0; k < ni; ++k) s += W[b * ni + k] * r[k];
-      rb[b] -= s;
+  return WithDimension(n_, [&]<int D>() {
+    const int n = D > 0 ? D : n_;
+    if (!bordered_) return false;
+    const int m = ncol_, wc = stage2_cols_, ni = interior_;
+    Eigen::MatrixXd& rhs = rhs_work_;
+    rhs = rhs_collocation;
+    Eigen::VectorXd rb = rhs_border;
+    for (int j = 0; j < ntst_; ++j) {
+      double* r = rhs.col(j).data();
+      ForwardInterval(j, r);
+      const double* W = &border_interval_[static_cast<size_t>(j) * e_ * ni];
+      for (int b = 0; b < e_; ++b) {
+        double s = 0.0;
+        for (int k = 0; k < ni; ++k) s += W[b * ni + k] * r[k];
+        rb[b] -= s;
+      }
     }
-  }
-  // Stage 2 right-hand sides: t_k (kept) and the running g.
-  Eigen::MatrixXd& t = t_work_;
-  t.resize(n, std::max(ntst_, 1));
-  double y[128];
-  std::vector<double> heap;
-  double* yk = y;
-  if (2 * n > 128) {
-    heap.resize(2 * n);
-    yk = heap.data();
-  }
-  std::copy(rhs.col(0).data() + ni, rhs.col(0).data() + ni + n, yk);
-  for (int k = 1; k < ntst_; ++k) {
-    const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
-    const double* head = &stage2_head_[static_cast<size_t>(k - 1) * n];
-    const double* tau = &stage2_tau_[static_cast<size_t>(k - 1) * n];
-    std::copy(rhs.col(k).data() + ni, rhs.col(k).data() + ni + n, yk + n);
-    for (int c = 0; c < n; ++c) {
-      double s = head[c] * yk[c];
-      for (int r = c + 1; r < 2 * n; ++r) s += W[r * wc + c] * yk[r];
-      s *= tau[c];
-      yk[c] -= s * head[c];
-      for (int r = c + 1; r < 2 * n; ++r) yk[r] -= s * W[r * wc + c];
+    // Stage 2 right-hand sides: t_k (kept) and the running g.
+    Eigen::MatrixXd& t = t_work_;
+    t.resize(n, std::max(ntst_, 1));
+    double y[128] = {};  // zeroed: the compiler cannot see every read follows a write
+    std::vector<double> heap;
+    double* yk = y;
+    if (2 * n > 128) {
+      heap.resize(2 * n);
+      yk = heap.data();
     }
-    std::copy(yk, yk + n, t.col(k).data());
-    std::copy(yk + n, yk + 2 * n, yk);
-    const double* V = &border_mesh_[static_cast<size_t>(k) * e_ * n];
-    for (int b = 0; b < e_; ++b)
-      for (int q = 0; q < n; ++q) rb[b] -= V[b * n + q] * t(q, k);
-  }
-  Eigen::VectorXd final_rhs(2 * n + e_);
-  final_rhs.head(n) = Eigen::Map<const Eigen::VectorXd>(yk, n);
-  final_rhs.segment(n, n) = rhs_periodicity;
-  final_rhs.tail(e_) = rb;
-  const Eigen::VectorXd z = final_lu_.solve(final_rhs);
-  nodes->resize(n, node_count());
-  extra->resize(e_);
-  *extra = z.tail(e_);
-  nodes->col(0) = z.head(n);
-  nodes->col(ntst_ * m) = z.segment(n, n);
-  for (int k = ntst_ - 1; k >= 1; --k) {
-    BackMeshPoint(k, t.col(k).data(), nodes->col(0).data(), nodes->col((k + 1) * m).data(),
-                  extra->data(), nodes->col(k * m).data());
-  }
-  for (int j = 0; j < ntst_; ++j) {
-    // The interior nodes are contiguous columns j m + 1 .. j m + m - 1.
-    BackInterval(j, rhs.col(j).data(), nodes->col(j * m).data(), nodes->col((j + 1) * m).data(),
-                 extra->data(), nodes->col(j * m + 1).data());
-  }
-  return nodes->allFinite() && extra->allFinite();
+    std::copy(rhs.col(0).data() + ni, rhs.col(0).data() + ni + n, yk);
+    for (int k = 1; k < ntst_; ++k) {
+      const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];
+      const double* head = &stage2_head_[static_cast<size_t>(k - 1) * n];
+      const double* tau = &stage2_tau_[static_cast<size_t>(k - 1) * n];
+      std::copy(rhs.col(k).data() + ni, rhs.col(k).data() + ni + n, yk + n);
+      for (int c = 0; c < n; ++c) {
+        double s = head[c] * yk[c];
+        for (int r = c + 1; r < 2 * n; ++r) s += W[r * wc + c] * yk[r];
+        s *= tau[c];
+        yk[c] -= s * head[c];
+        for (int r = c + 1; r < 2 * n; ++r) yk[r] -= s * W[r * wc + c];
+      }
+      std::copy(yk, yk + n, t.col(k).data());
+      std::copy(yk + n, yk + 2 * n, yk);
+      const double* V = &border_mesh_[static_cast<size_t>(k) * e_ * n];
+      for (int b = 0; b < e_; ++b)
+        for (int q = 0; q < n; ++q) rb[b] -= V[b * n + q] * t(q, k);
+    }
+    Eigen::VectorXd final_rhs(2 * n + e_);
+    final_rhs.head(n) = Eigen::Map<const Eigen::VectorXd>(yk, n);
+    final_rhs.segment(n, n) = rhs_periodicity;
+    final_rhs.tail(e_) = rb;
+    const Eigen::VectorXd z = final_lu_.solve(final_rhs);
+    nodes->resize(n, node_count());
+    extra->resize(e_);
+    *extra = z.tail(e_);
+    nodes->col(0) = z.head(n);
+    nodes->col(ntst_ * m) = z.segment(n, n);
+    for (int k = ntst_ - 1; k >= 1; --k) {
+      BackMeshPoint(k, t.col(k).data(), nodes->col(0).data(), nodes->col((k + 1) * m).data(),
+                    extra->data(), nodes->col(k * m).data());
+    }
+    for (int j = 0; j < ntst_; ++j) {
+      // The interior nodes are contiguous columns j m + 1 .. j m + m - 1.
+      BackInterval(j, rhs.col(j).data(), nodes->col(j * m).data(), nodes->col((j + 1) * m).data(),
+                   extra->data(), nodes->col(j * m + 1).data());
+    }
+    return nodes->allFinite() && extra->allFinite();
+  });
 }
 
 Eigen::MatrixXd CondensedSolver::HomogeneousSolution(const Eigen::VectorXd& x0,

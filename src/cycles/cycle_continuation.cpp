@@ -121,7 +121,11 @@ struct CycleContinuation::State {
   // Factored at current.y with the corrector's rows (chord matrix).
   CondensedSolver current_solver;
   bool chord_valid = false;
-  CondensedSolver next_solver, scratch_solver, locate_solver;
+  // Factored at the next point (its tangent and multipliers); and one for
+  // everything transient: the corrector's fresh Jacobians and the points
+  // analysed while locating events (never both in use at once; each solver
+  // is a few hundred KB, and fresh memory is slow to touch).
+  CondensedSolver next_solver, scratch_solver;
   Eigen::MatrixXd phase_row;  // phase condition with reference current.y
   LinearRow arclength_row;    // <current.t, .>, target for step 0
   double step = 0.0;
@@ -177,18 +181,20 @@ struct CycleContinuation::State {
       if (!system.Residual(*y, &collocation, &periodicity)) return false;
       border[0] = Apply(phase, y->orbit.nodes);
       border[1] = row.Value(*y) - row.target;
-      bool solved = solver->Solve(-collocation, -periodicity, -border, &dnodes, &dextra);
+      // The Newton step is minus the solution for the residual (exactly:
+      // the solve is linear and negation exact), without negated copies.
+      bool solved = solver->Solve(collocation, periodicity, border, &dnodes, &dextra);
       if (!solved) {
         if (fresh) return false;
         if (!Refactor(*y, phase, row, &scratch_solver)) return false;
         solver = &scratch_solver;
         fresh = true;
-        solved = solver->Solve(-collocation, -periodicity, -border, &dnodes, &dextra);
+        solved = solver->Solve(collocation, periodicity, border, &dnodes, &dextra);
         if (!solved) return false;
       }
-      y->orbit.nodes += dnodes;
-      y->orbit.period += dextra[0];
-      y->parameter += dextra[1];
+      y->orbit.nodes -= dnodes;
+      y->orbit.period -= dextra[0];
+      y->parameter -= dextra[1];
       if (iterations) *iterations = it + 1;
       const double size =
           std::max({dnodes.cwiseAbs().maxCoeff() / (1.0 + y->orbit.nodes.cwiseAbs().maxCoeff()),
@@ -254,11 +260,14 @@ struct CycleContinuation::State {
 
   // Jacobian, tangent (oriented by `reference`), multipliers and measures at
   // a corrected point; leaves `solver` factored at y with the tangent rows.
+  // `recorded` is the same solution on the mesh it was computed on, when y
+  // was put on a new one: it is the point's orbit and its measures.
   std::optional<PointData> Analyse(const CycleState& y, const CycleState& reference,
-                                   CondensedSolver* solver, bool with_tangent = true) const {
+                                   CondensedSolver* solver, bool with_tangent = true,
+                                   const PeriodicOrbit* recorded = nullptr) const {
     PointData d;
     d.y = y;
-    d.recorded_orbit = y.orbit;
+    d.recorded_orbit = recorded ? *recorded : y.orbit;
     if (!system.FactorJacobian(y, solver)) return std::nullopt;
     // The trivial eigenvector f(u(0)): at mesh points the collocation
     // solution is superconvergent, so this is far more accurate than the
@@ -267,7 +276,7 @@ struct CycleContinuation::State {
         Rhs(system.model(), system.At(y.orbit.nodes.col(0), y.parameter));
     d.multipliers = ComputeFloquetMultipliers(solver->monodromy_left(), solver->monodromy_right(),
                                               options.multiplier_tolerance, &phase_shift);
-    d.measures = MeasureOrbit(y.orbit);
+    d.measures = MeasureOrbit(d.recorded_orbit);
     d.psi_bp = BranchPointTest(d.multipliers);
     d.psi_pd = PeriodDoublingTest(d.multipliers);
     d.psi_ns = NeimarkSackerTest(d.multipliers);
@@ -366,7 +375,7 @@ struct CycleContinuation::State {
       d.recorded_orbit = y.orbit;
       return d;
     }
-    return Analyse(y, current.t, &locate_solver, need == Need::kTangent);
+    return Analyse(y, current.t, &scratch_solver, need == Need::kTangent);
   }
 
   double Psi(const Event& e, const PointData& d) const {
@@ -432,8 +441,8 @@ struct CycleContinuation::State {
     if (need != Need::kTangent) {
       // The located point in full; exactly at a branch point the tangent is
       // not defined, and the current one stands in.
-      auto full = Analyse(best->y, current.t, &locate_solver);
-      if (!full) full = Analyse(best->y, current.t, &locate_solver, false);
+      auto full = Analyse(best->y, current.t, &scratch_solver);
+      if (!full) full = Analyse(best->y, current.t, &scratch_solver, false);
       if (!full) return std::nullopt;
       best = std::move(full);
     }
@@ -600,11 +609,8 @@ void CycleContinuation::Step() {
     if (converged) {
       if (adapt) {
         const Eigen::VectorXd mesh = EquidistributedMesh(y.orbit, o.ntst);
-        next = s.Analyse(RemeshState(y, mesh), RemeshState(s.current.t, mesh), &s.next_solver);
-        if (next) {
-          next->recorded_orbit = y.orbit;
-          next->measures = MeasureOrbit(y.orbit);
-        }
+        next = s.Analyse(RemeshState(y, mesh), RemeshState(s.current.t, mesh), &s.next_solver, true,
+                         &y.orbit);
       } else {
         next = s.Analyse(y, s.current.t, &s.next_solver);
       }
@@ -660,7 +666,7 @@ void CycleContinuation::Step() {
       }
     }
     if (hit && std::abs(hit->y.parameter - bound) < 1e3 * accuracy)
-      hit = s.Analyse(hit->y, s.current.t, &s.locate_solver);
+      hit = s.Analyse(hit->y, s.current.t, &s.scratch_solver);
     else
       hit.reset();
     if (!hit) {
@@ -672,7 +678,7 @@ void CycleContinuation::Step() {
       return;
     }
     next = std::move(hit);
-    std::swap(s.next_solver, s.locate_solver);
+    std::swap(s.next_solver, s.scratch_solver);
     const CycleState delta = Combine(next->y, -1.0, s.current.y);
     step_length = std::sqrt(s.Weighted(delta, delta));
     at_bound = true;
@@ -696,6 +702,12 @@ void CycleContinuation::Step() {
   }
   std::sort(found.begin(), found.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The previous newest point is no longer the newest.
+  if (!o.keep_orbits && branch.points.back().type == CyclePointType::kRegular) {
+    PeriodicOrbit& dropped = branch.points.back().orbit;
+    dropped.nodes.resize(0, 0);
+    dropped.mesh.resize(0);
+  }
   for (auto& [sigma, point] : found) {
     branch.special.push_back(static_cast<int>(branch.points.size()));
     branch.points.push_back(std::move(point));
@@ -737,7 +749,7 @@ void CycleContinuation::Step() {
   // Step adaptation: the chord iteration contracts by a factor that grows
   // in proportion to the step; aim at 0.3 (quick, reliable convergence).
   double factor = 2.0;
-  if (iterations > 1 && contraction > 0) factor = std::clamp(0.3 / contraction, 0.5, 2.0);
+  if (iterations > 1 && contraction > 0) factor = std::clamp(0.45 / contraction, 0.5, 2.0);
   if (iterations >= o.newton_max_iterations - 2) factor = std::min(factor, 0.5);
   s.step = std::clamp(s.step * factor, o.min_step, o.max_step);
 }

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "bifctl/cycles/collocation.hpp"
 #include "bifctl/model/errors.hpp"
@@ -94,17 +95,23 @@ OrbitMeasures MeasureOrbit(const PeriodicOrbit& orbit) {
   OrbitMeasures out;
   out.minimum.resize(n);
   out.maximum.resize(n);
-  static const std::array<Eigen::MatrixXd, 16> kMonomial = [] {
-    std::array<Eigen::MatrixXd, 16> table;
-    for (int degree = 1; degree < 16; ++degree) table[degree] = MonomialFromNodes(degree);
-    return table;
-  }();
-  const Eigen::MatrixXd to_monomial = m < 16 ? kMonomial[m] : MonomialFromNodes(m);
-  // Monomial coefficients of every interval and state: (m + 1) x (n N).
-  Eigen::MatrixXd coefficients(m + 1, n * N);
+  thread_local std::array<Eigen::MatrixXd, 16> monomial;  // per degree, when first needed
+  if (m < 16 && monomial[m].size() == 0) monomial[m] = MonomialFromNodes(m);
+  const Eigen::MatrixXd computed = m < 16 ? Eigen::MatrixXd() : MonomialFromNodes(m);
+  const Eigen::MatrixXd& to_monomial = m < 16 ? monomial[m] : computed;
+  // Monomial coefficients of every interval and state: (m + 1) x (n N),
+  // column j n + k: a_p = sum_i M(p, i) u_k(node i of interval j).
+  Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(m + 1, n * N);
   for (int j = 0; j < N; ++j) {
-    coefficients.middleCols(j * n, n).noalias() =
-        to_monomial * orbit.nodes.middleCols(j * m, m + 1).transpose();
+    const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * n;
+    for (int k = 0; k < n; ++k) {
+      double* a = coefficients.col(j * n + k).data();
+      for (int i = 0; i <= m; ++i) {
+        const double v = nodes[i * n + k];
+        const double* column = to_monomial.col(i).data();
+        for (int p = 0; p <= m; ++p) a[p] += column[p] * v;
+      }
+    }
   }
   const int samples = 2 * m;
   for (int k = 0; k < n; ++k) {
@@ -150,16 +157,14 @@ OrbitMeasures MeasureOrbit(const PeriodicOrbit& orbit) {
     out.minimum[k] = refine(min_j, min_z, best_min, -1.0);
   }
   // Exact quadrature of |u|^2 (degree 2 NCOL) with NCOL + 1 Gauss points.
-  static const std::array<std::pair<Eigen::VectorXd, Eigen::VectorXd>, 16> kRules = [] {
-    std::array<std::pair<Eigen::VectorXd, Eigen::VectorXd>, 16> rules;
-    for (int count = 1; count < 16; ++count)
-      GaussLegendre(count, &rules[count].first, &rules[count].second);
-    return rules;
-  }();
+  // The rule of each size is computed once per thread, when first needed.
+  thread_local std::array<std::pair<Eigen::VectorXd, Eigen::VectorXd>, 16> rules;
   Eigen::VectorXd points, weights;
   if (m + 1 < 16) {
-    points = kRules[m + 1].first;
-    weights = kRules[m + 1].second;
+    auto& rule = rules[m + 1];
+    if (rule.first.size() == 0) GaussLegendre(m + 1, &rule.first, &rule.second);
+    points = rule.first;
+    weights = rule.second;
   } else {
     GaussLegendre(m + 1, &points, &weights);
   }
@@ -188,8 +193,19 @@ PeriodicOrbit Remesh(const PeriodicOrbit& orbit, const Eigen::VectorXd& mesh, in
   out.ncol = ncol > 0 ? ncol : orbit.ncol;
   out.period = orbit.period;
   const int N = static_cast<int>(mesh.size()) - 1;
-  out.nodes.resize(orbit.dimension(), N * out.ncol + 1);
-  for (int c = 0; c < out.nodes.cols() - 1; ++c) out.nodes.col(c) = orbit.Evaluate(out.NodeTime(c));
+  const int n = orbit.dimension(), m = orbit.ncol;
+  out.nodes.resize(n, N * out.ncol + 1);
+  std::vector<double> weights(m + 1);
+  for (int c = 0; c < out.nodes.cols() - 1; ++c) {
+    double z = 0.0;
+    const int j = orbit.Locate(out.NodeTime(c), &z);
+    LagrangeWeights(m, z, weights.data());
+    const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * n;
+    double* x = out.nodes.col(c).data();
+    for (int q = 0; q < n; ++q) x[q] = weights[0] * nodes[q];
+    for (int i = 1; i <= m; ++i)
+      for (int q = 0; q < n; ++q) x[q] += weights[i] * nodes[i * n + q];
+  }
   out.nodes.col(out.nodes.cols() - 1) = out.nodes.col(0);
   return out;
 }

@@ -100,6 +100,7 @@ Eigen::MatrixXd ExtendedJacobian(const Model& model, const OperatingPoint& at, i
 
 void JacobianWorkspace::Evaluate(const Model& model, const double* x, const double* p,
                                  const double* u, int parameter, double* rhs, double* jacobian) {
+  if (model.EvaluateJacobian(x, p, u, parameter, rhs, jacobian)) return;
   const ModelInfo& info = model.info();
   const int n = info.state_count(), np = info.parameter_count(), nu = info.input_count();
   x_.resize(n), p_.resize(np), u_.resize(nu), f_.resize(n);

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/gradient.hpp"
 #include "bifctl/model/values.hpp"
 
 namespace bifctl {
@@ -443,6 +444,16 @@ void TextModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) c
 void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                          ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
+}
+
+bool TextModel::EvaluateJacobian(const double* x, const double* p, const double* u, int parameter,
+                                 double* f, double* jacobian) const {
+  const ModelInfo& info = source_.info;
+  return VectorModeJacobian(info.state_count(), info.parameter_count(), info.input_count(), x, p, u,
+                            parameter, f, jacobian,
+                            [this](const auto* xs, const auto* ps, const auto* us, auto* fs) {
+                              EvaluateGeneric(xs, ps, us, fs);
+                            });
 }
 
 std::vector<std::string> TextModel::EquationText() const {

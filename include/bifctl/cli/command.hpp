@@ -19,8 +19,15 @@ class Command {
   virtual int Run(std::ostream& out, std::ostream& err) = 0;
 };
 
-// Every subcommand, in the order `bifctl --help` lists them.
-std::vector<std::unique_ptr<Command>> MakeCommands();
+// Every subcommand by the name it adds, in the order `bifctl --help` lists
+// them. A run makes and declares only the command it names (declaring the
+// options of all of them costs more than a short run), all of them for
+// top-level help and errors.
+struct CommandEntry {
+  const char* name;
+  std::unique_ptr<Command> (*make)();
+};
+const std::vector<CommandEntry>& CommandRegistry();
 
 // One factory per command file.
 std::unique_ptr<Command> MakeInfoCommand();

@@ -33,6 +33,9 @@ struct CycleArgs {
   int every = 0;
   std::string csv_path;   // the cycle summary (--cycles-csv in continue)
   bool with_json = true;  // fill CycleReport::json (false: no --json given)
+  // Keep every orbit (false when no output shows them: the JSON is not
+  // written or --no-orbits).
+  bool keep_orbits = true;
   // Where to draw a progress bar per orbit branch (ProgressStream), or none.
   std::ostream* progress = nullptr;
 };

@@ -15,6 +15,8 @@ void GaussLegendre(int count, Eigen::VectorXd* points, Eigen::VectorXd* weights)
 // Values l_i(z) and derivatives l_i'(z), i = 0..degree, of the Lagrange basis
 // on the equally spaced nodes i / degree.
 Eigen::VectorXd LagrangeBasis(int degree, double z);
+// The same values into l[0..degree], without allocating.
+void LagrangeWeights(int degree, double z, double* l);
 Eigen::VectorXd LagrangeBasisDerivative(int degree, double z);
 
 // Everything the discretisation needs on the reference interval.

@@ -67,6 +67,10 @@ class CollocationSystem {
   int parameter_;
   int n_;
   CollocationScheme scheme_;
+  // Row-major copies of the basis at the Gauss points (row k: the NCOL + 1
+  // weights of zeta_k), and h-independent norm weights w_k l_i(z_k).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis_rows_,
+      derivative_rows_, norm_rows_;
 };
 
 // sum_ij c_ij v_ij: a functional's value at node values v.

@@ -30,6 +30,8 @@ namespace bifctl {
 class CondensedSolver {
  public:
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // A block in the solver's storage, whose rows are padded to whole chunks.
+  using BlockMap = Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>>;
 
   CondensedSolver() = default;
   CondensedSolver(int dimension, int ntst, int ncol, int extra);
@@ -45,7 +47,7 @@ class CondensedSolver {
   // (columns (i - 1) n ..), then node 0 (the left end), node NCOL (the right
   // end), and the e extra unknowns; BlockColumn() gives the offsets. Fill
   // every block, then Factor().
-  Eigen::Map<RowMatrix> Block(int j);
+  BlockMap Block(int j);
   // First column of local node i (0..NCOL) in a block, and of the extras.
   int BlockColumn(int node) const {
     return node == 0 ? interior_ : node == ncol_ ? interior_ + n_ : (node - 1) * n_;
@@ -96,8 +98,12 @@ class CondensedSolver {
                      const double* extra, double* xk) const;
 
   int n_ = 0, ntst_ = 0, ncol_ = 0, e_ = 0;
-  int rows_ = 0, cols_ = 0, interior_ = 0;
-  std::vector<double> blocks_;          // ntst blocks of rows_ x cols_, row-major
+  // Row updates work on chunks of this many columns (a 256-bit register).
+  static constexpr int kChunk = 4;
+  static constexpr int RoundUp(int count) { return (count + kChunk - 1) / kChunk * kChunk; }
+  int rows_ = 0, cols_ = 0, stride_ = 0, interior_ = 0;
+  std::vector<double> blocks_;          // ntst blocks of rows_ x stride_, row-major
+  std::vector<double> lower_;           // one interval's multipliers during Factor()
   std::vector<int> pivots_;             // ntst x interior_
   std::vector<double> inverse_pivots_;  // ntst x interior_: 1 / U(k, k)
   // Stage 2, step k = 1..ntst-1: a 2n x (n + 2n + e) row-major workspace
@@ -117,8 +123,7 @@ class CondensedSolver {
   std::vector<double> border_start_, border_end_, border_fill_;
   std::vector<char> row_ready_;
   // Work arrays.
-  std::vector<double> beta_;   // (ntst + 1) x n: one row's mesh coefficients
-  std::vector<double> lower_;  // ntst x (interior_ x rows_): L by columns
+  std::vector<double> beta_;  // (ntst + 1) x n: one row's mesh coefficients
   mutable Eigen::MatrixXd rhs_work_, t_work_;
   Eigen::PartialPivLU<Eigen::MatrixXd> final_lu_;
   bool factored_ = false, bordered_ = false;

@@ -60,6 +60,9 @@ struct CycleOptions {
   double multiplier_tolerance = 1e-6;
   // Points located at these parameter values (type UZ).
   std::vector<double> user_values;
+  // false: only special points and the newest point keep their orbit (the
+  // others their period and measures), for runs whose output has no orbits.
+  bool keep_orbits = true;
   bool IsValid(std::string* why) const;
 };
 

@@ -12,6 +12,7 @@
 #include <concepts>
 #include <utility>
 
+#include "bifctl/model/gradient.hpp"
 #include "bifctl/model/model.hpp"
 
 namespace bifctl {
@@ -46,6 +47,14 @@ class CppModel final : public Model {
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override {
     definition_.Rhs(x, p, u, f);
+  }
+  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
+                        double* jacobian) const override {
+    return VectorModeJacobian(info_.state_count(), info_.parameter_count(), info_.input_count(), x,
+                              p, u, parameter, f, jacobian,
+                              [this](const auto* xs, const auto* ps, const auto* us, auto* fs) {
+                                definition_.Rhs(xs, ps, us, fs);
+                              });
   }
   std::vector<std::string> EquationText() const override {
     if constexpr (requires { M::EquationText(); }) {

@@ -59,6 +59,15 @@ class Model {
   virtual void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                         ComplexJet3* f) const = 0;
 
+  // Optional capability: f and its Jacobian d f / d x (n x n) and, when
+  // parameter >= 0, d f / d p_parameter as column n (column-major) in one
+  // vector-mode pass (gradient.hpp). Models without it return false and
+  // JacobianWorkspace seeds one direction at a time.
+  virtual bool EvaluateJacobian(const double* /*x*/, const double* /*p*/, const double* /*u*/,
+                                int /*parameter*/, double* /*f*/, double* /*jacobian*/) const {
+    return false;
+  }
+
   // Optional outputs y = h(x, p, u); models without outputs return false.
   virtual bool has_outputs() const { return false; }
   virtual void EvaluateOutputs(const double* x, const double* p, const double* u, double* y) const;

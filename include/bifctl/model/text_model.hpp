@@ -41,6 +41,8 @@ class TextModel final : public Model {
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
   bool has_outputs() const override { return !source_.info.outputs.empty(); }
+  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
+                        double* jacobian) const override;
   void EvaluateOutputs(const double* x, const double* p, const double* u, double* y) const override;
   std::vector<std::string> EquationText() const override;
 
