@@ -8,8 +8,8 @@
 # Floquet multipliers and bifurcation detection at every point. Both run as
 # single-threaded processes (OMP_NUM_THREADS=1 for AUTO), timed the same way
 # (wall time of the whole process from Python's perf_counter around
-# subprocess.call, bench/fastest_run.py); each is run REPEAT times and the
-# fastest run counts.
+# subprocess.call, bench/fastest_run.py); each is run REPEAT times, the
+# three alternating, and the fastest run of each counts.
 #
 #   bash bench/compare_auto.sh [BUILD_DIR] [REPEAT]
 #
@@ -32,14 +32,12 @@ fi
 tolerances='EPSL = 1e-7, EPSU = 1e-7, EPSS = 1e-5, ITMX = 8, ITNW = 5, DSMIN = 1e-5'
 fastest() { sort -g | head -1; }
 
-auto_time() {  # $1: JAC
-  for _ in $(seq "$repeat"); do
-    "$python" "$driver" hp115 --set "$tolerances, JAC = $1" | awk '$1 == "time" && $2 == "2" {print $3}'
-  done | fastest
+auto_time() {  # $1: JAC; one run
+  "$python" "$driver" hp115 --set "$tolerances, JAC = $1" | awk '$1 == "time" && $2 == "2" {print $3}'
 }
 
-bifctl_time() {
-  "$python" bench/fastest_run.py "$repeat" "$bifctl" cycles hp115 --param alpha --at 0.2753 \
+bifctl_time() {  # one run
+  "$python" bench/fastest_run.py 1 "$bifctl" cycles hp115 --param alpha --at 0.2753 \
     --from 0.1 --to 0.6 --ntst 50 --ncol 4 --cycle-ds 0.01 --cycle-ds-min 1e-5 \
     --cycle-ds-max 0.05 --cycle-tol 1e-7 --locate-tol 1e-5 --quiet
 }
@@ -50,9 +48,18 @@ auto_steps=$("$python" "$driver" hp115 --set "$tolerances, JAC = 1" --keep /tmp/
 bifctl_steps=$("$bifctl" cycles hp115 --param alpha --at 0.2753 --from 0.1 --to 0.6 --ntst 50 \
   --cycle-ds 0.01 --cycle-ds-min 1e-5 --cycle-ds-max 0.05 --cycle-tol 1e-7 --locate-tol 1e-5 |
   sed -n 's/.*: \([0-9]*\) points;.*/\1/p')
-t_auto1=$(auto_time 1)
-t_auto0=$(auto_time 0)
-t_bifctl=$(bifctl_time)
+# The runs of the three alternate, so that a change of the machine's speed
+# during the measurement (common on a shared virtual machine) affects all
+# three alike.
+runs_auto1=() runs_auto0=() runs_bifctl=()
+for _ in $(seq "$repeat"); do
+  runs_auto1+=("$(auto_time 1)")
+  runs_auto0+=("$(auto_time 0)")
+  runs_bifctl+=("$(bifctl_time)")
+done
+t_auto1=$(printf '%s\n' "${runs_auto1[@]}" | fastest)
+t_auto0=$(printf '%s\n' "${runs_auto0[@]}" | fastest)
+t_bifctl=$(printf '%s\n' "${runs_bifctl[@]}" | fastest)
 printf 'HP115 wing rock, Hopf point -> alpha = 0.10, NTST = 50, NCOL = 4 (fastest of %d runs)\n' "$repeat"
 printf '  AUTO-07p, analytic Jacobian (JAC = 1)  %8.1f ms  (%s points)\n' "$(echo "$t_auto1 * 1000" | bc -l)" "$auto_steps"
 printf '  AUTO-07p, finite differences (JAC = 0) %8.1f ms\n' "$(echo "$t_auto0 * 1000" | bc -l)"

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 
 #include "bifctl/model/errors.hpp"
@@ -36,15 +37,42 @@ void GaussLegendre(int count, Eigen::VectorXd* points, Eigen::VectorXd* weights)
 }
 
 void LagrangeWeights(int degree, double z, double* l) {
-  for (int i = 0; i <= degree; ++i) {
-    double v = 1.0;
-    const double zi = static_cast<double>(i) / degree;
-    for (int j = 0; j <= degree; ++j) {
-      if (j == i) continue;
-      const double zj = static_cast<double>(j) / degree;
-      v *= (z - zj) / (zi - zj);
+  // l_i(z) = c_i prod_{j != i} (z - z_j) with c_i = 1 / prod_{j != i} (z_i - z_j),
+  // from prefix and suffix products of the factors (no divisions per call).
+  constexpr int kMax = 16;
+  thread_local std::array<std::array<double, kMax + 1>, kMax + 1> scale{};
+  thread_local std::array<bool, kMax + 1> ready{};
+  if (degree > kMax) {
+    for (int i = 0; i <= degree; ++i) {
+      double v = 1.0;
+      const double zi = static_cast<double>(i) / degree;
+      for (int j = 0; j <= degree; ++j) {
+        if (j == i) continue;
+        const double zj = static_cast<double>(j) / degree;
+        v *= (z - zj) / (zi - zj);
+      }
+      l[i] = v;
     }
-    l[i] = v;
+    return;
+  }
+  auto& c = scale[degree];
+  if (!ready[degree]) {
+    for (int i = 0; i <= degree; ++i) {
+      double d = 1.0;
+      for (int j = 0; j <= degree; ++j)
+        if (j != i) d *= static_cast<double>(i - j) / degree;
+      c[i] = 1.0 / d;
+    }
+    ready[degree] = true;
+  }
+  double factor[kMax + 1], prefix[kMax + 2];
+  for (int j = 0; j <= degree; ++j) factor[j] = z - static_cast<double>(j) / degree;
+  prefix[0] = 1.0;
+  for (int j = 0; j <= degree; ++j) prefix[j + 1] = prefix[j] * factor[j];
+  double suffix = 1.0;
+  for (int i = degree; i >= 0; --i) {
+    l[i] = c[i] * prefix[i] * suffix;
+    suffix *= factor[i];
   }
 }
 

@@ -30,8 +30,17 @@ CollocationSystem::CollocationSystem(ModelPtr model, const OperatingPoint& base,
       n_(static_cast<int>(base.x.size())),
       scheme_(CollocationScheme::Make(ncol)),
       basis_rows_(scheme_.basis),
-      derivative_rows_(scheme_.basis_derivative),
-      norm_rows_(scheme_.norm_basis) {}
+      derivative_rows_(scheme_.basis_derivative) {
+  const int m = scheme_.ncol;
+  gram_.resize(m + 1, m + 1);
+  for (int i = 0; i <= m; ++i)
+    for (int k = 0; k <= m; ++k) {
+      double g = 0.0;
+      for (int z = 0; z <= m; ++z)
+        g += scheme_.norm_weights[z] * scheme_.norm_basis(z, i) * scheme_.norm_basis(z, k);
+      gram_(i, k) = g;
+    }
+}
 
 OperatingPoint CollocationSystem::At(const Eigen::VectorXd& x, double mu) const {
   OperatingPoint at = base_;
@@ -167,31 +176,24 @@ Eigen::MatrixXd CollocationSystem::PhaseRow(const PeriodicOrbit& reference) cons
   });
 }
 
+// With G the Gram matrix of the interval's basis under the quadrature,
+// G_ii' = sum_k w_k l_i(z_k) l_i'(z_k), the inner product is
+// sum_j h_j sum_ii' G_ii' <a_ji, b_ji'>: the row is c_ji = h_j sum_i' G_ii' d_ji'.
 Eigen::MatrixXd CollocationSystem::InnerProductRow(const PeriodicOrbit& direction) const {
   return WithDimension(n_, [&]<int D>() {
     const int n = D > 0 ? D : n_;
     const int N = direction.ntst(), m = scheme_.ncol;
     Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, direction.node_count());
-    double buffer[64];
-    std::vector<double> heap;
-    double* value = buffer;
-    if (n > 64) {
-      heap.resize(n);
-      value = heap.data();
-    }
     for (int j = 0; j < N; ++j) {
       const double h = direction.mesh[j + 1] - direction.mesh[j];
       const double* nodes = direction.nodes.data() + static_cast<size_t>(j) * m * n;
       double* out = c.data() + static_cast<size_t>(j) * m * n;
-      for (int k = 0; k <= m; ++k) {
-        const double* l = norm_rows_.row(k).data();
-        for (int q = 0; q < n; ++q) value[q] = l[0] * nodes[q];
-        for (int i = 1; i <= m; ++i)
-          for (int q = 0; q < n; ++q) value[q] += l[i] * nodes[i * n + q];
-        const double hw = h * scheme_.norm_weights[k];
-        for (int i = 0; i <= m; ++i) {
-          const double w = hw * l[i];
-          for (int q = 0; q < n; ++q) out[i * n + q] += w * value[q];
+      for (int i = 0; i <= m; ++i) {
+        const double* g = gram_.row(i).data();
+        double* ci = out + i * n;
+        for (int k = 0; k <= m; ++k) {
+          const double w = h * g[k];
+          for (int q = 0; q < n; ++q) ci[q] += w * nodes[k * n + q];
         }
       }
     }
@@ -203,28 +205,26 @@ double CollocationSystem::InnerProduct(const PeriodicOrbit& a, const PeriodicOrb
   return WithDimension(n_, [&]<int D>() {
     const int n = D > 0 ? D : n_;
     const int N = a.ntst(), m = scheme_.ncol;
-    double buffer[128];
+    double buffer[64];
     std::vector<double> heap;
-    double* va = buffer;
+    double* gb = buffer;
     if (n > 64) {
-      heap.resize(2 * n);
-      va = heap.data();
+      heap.resize(n);
+      gb = heap.data();
     }
-    double* vb = va + n;
     double sum = 0.0;
     for (int j = 0; j < N; ++j) {
       const double h = a.mesh[j + 1] - a.mesh[j];
       const double* na = a.nodes.data() + static_cast<size_t>(j) * m * n;
       const double* nb = b.nodes.data() + static_cast<size_t>(j) * m * n;
       double interval = 0.0;
-      for (int k = 0; k <= m; ++k) {
-        const double* l = norm_rows_.row(k).data();
-        for (int q = 0; q < n; ++q) va[q] = l[0] * na[q], vb[q] = l[0] * nb[q];
-        for (int i = 1; i <= m; ++i)
-          for (int q = 0; q < n; ++q) va[q] += l[i] * na[i * n + q], vb[q] += l[i] * nb[i * n + q];
-        double dot = 0.0;
-        for (int q = 0; q < n; ++q) dot += va[q] * vb[q];
-        interval += scheme_.norm_weights[k] * dot;
+      for (int i = 0; i <= m; ++i) {
+        // (G b)_i, then its inner product with a_i.
+        const double* g = gram_.row(i).data();
+        for (int q = 0; q < n; ++q) gb[q] = g[0] * nb[q];
+        for (int k = 1; k <= m; ++k)
+          for (int q = 0; q < n; ++q) gb[q] += g[k] * nb[k * n + q];
+        for (int q = 0; q < n; ++q) interval += na[i * n + q] * gb[q];
       }
       sum += h * interval;
     }

@@ -68,6 +68,19 @@ inline void ChunkAxpy(double* __restrict row, const double* __restrict pivot, do
     for (int v = 0; v < kChunk; ++v) row[q + v] = MulSub(row[q + v], l, pivot[q + v]);
 }
 
+// ChunkAxpy on two rows with one pass over the pivot row.
+template <int kChunk>
+inline void ChunkAxpy2(double* __restrict row0, double* __restrict row1,
+                       const double* __restrict pivot, double l0, double l1, int from, int to) {
+  for (int q = from / kChunk * kChunk; q < to; q += kChunk) {
+    for (int v = 0; v < kChunk; ++v) {
+      const double p = pivot[q + v];
+      row0[q + v] = MulSub(row0[q + v], l0, p);
+      row1[q + v] = MulSub(row1[q + v], l1, p);
+    }
+  }
+}
+
 // sum_q a[q] b[q] over whole chunks from the one holding `from` to `to` (a
 // multiple of kChunk), in kChunk partial sums that vectorize; the caller
 // makes the entries of b outside the wanted range zero.
@@ -120,11 +133,21 @@ bool CondensedSolver::Factor() {
         const double inverse = 1.0 / pivot_row[k];
         inv[k] = inverse;
         double* multipliers = L + k * rows_;
-        for (int r = k + 1; r < rows_; ++r) {
+        // Two rows per pass over the pivot row (a zero multiplier changes
+        // nothing: x - 0 y = x).
+        int r = k + 1;
+        for (; r + 1 < rows_; r += 2) {
+          double* row = B + r * stride;
+          const double l0 = row[k] * inverse, l1 = row[stride + k] * inverse;
+          multipliers[r] = l0;
+          multipliers[r + 1] = l1;
+          ChunkAxpy2<kChunk>(row, row + stride, pivot_row, l0, l1, k + 1, stride);
+        }
+        if (r < rows_) {
           double* row = B + r * stride;
           const double l = row[k] * inverse;
           multipliers[r] = l;
-          if (l != 0.0) ChunkAxpy<kChunk>(row, pivot_row, l, k + 1, stride);
+          ChunkAxpy<kChunk>(row, pivot_row, l, k + 1, stride);
         }
       }
       for (int k = 0; k < ni; ++k)
@@ -334,30 +357,22 @@ bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
 }
 
 void CondensedSolver::ForwardInterval(int j, double* rhs) const {
-  // L is stored in place below the diagonal of the block's first columns:
-  // after the row interchanges, row r of L y = rhs is a dot product of row r
-  // of the block with the y_k (k < min(r, ni)) found so far. Those are kept
-  // in a zero-padded copy, so that every dot product runs over whole chunks
-  // (the entries not yet found, or past ni, count as zero).
+  // L is stored in place below the diagonal of the block's first columns;
+  // after the row interchanges, L y = rhs by rows. The first ni rows form a
+  // chain (each needs the one before), the condensed rows after them only
+  // need y_0 .. y_{ni-1}. Plain scalar loops: a vector load of a value just
+  // stored would stall.
   const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride_];
   const int* piv = &pivots_[static_cast<size_t>(j) * interior_];
   const int ni = interior_;
   for (int k = 0; k < ni; ++k)
     if (piv[k] != k) std::swap(rhs[k], rhs[piv[k]]);
-  alignas(32) double stack[256];
-  std::vector<double> heap;
-  double* y = stack;
-  if (stride_ > 256) {
-    heap.resize(stride_);
-    y = heap.data();
-  }
-  std::fill(y, y + stride_, 0.0);
-  y[0] = rhs[0];
   for (int r = 1; r < rows_; ++r) {
+    const double* row = B + r * stride_;
     const int count = std::min(r, ni);
-    const double s = rhs[r] - ChunkDot<kChunk>(B + r * stride_, y, 0, RoundUp(count));
+    double s = rhs[r];
+    for (int k = 0; k < count; ++k) s -= row[k] * rhs[k];
     rhs[r] = s;
-    if (r < ni) y[r] = s;
   }
 }
 
@@ -367,26 +382,29 @@ void CondensedSolver::BackInterval(int j, const double* rhs, const double* x_lef
   const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride_];
   const double* inv = &inverse_pivots_[static_cast<size_t>(j) * interior_];
   const int n = n_, ni = interior_;
-  // All unknowns of the interval in the order of the block's columns
-  // (interior nodes, x_left, x_right, extra), zero-padded to the stride; the
-  // interior ones are zero until found, so that row k's dot product runs
-  // over whole chunks from the one holding column k + 1.
-  alignas(32) double stack[256];
+  // First the known part, rhs_k - sum over the columns of x_left, x_right
+  // and the extras, for every row at once (independent dot products over
+  // whole chunks: the unknowns, zero-padded, in the block's column order,
+  // the interior ones zero); then the triangular solve.
+  alignas(32) double stack[2 * 256];
   std::vector<double> heap;
   double* w = stack;
-  if (stride_ > 256) {
-    heap.resize(stride_);
+  if (stride_ + ni > 2 * 256) {
+    heap.resize(stride_ + ni);
     w = heap.data();
   }
+  double* c = w + stride_;
   std::fill(w, w + stride_, 0.0);
   std::copy(x_left, x_left + n, w + ni);
   std::copy(x_right, x_right + n, w + ni + n);
   std::copy(extra, extra + e_, w + ni + 2 * n);
+  for (int k = 0; k < ni; ++k) c[k] = rhs[k] - ChunkDot<kChunk>(B + k * stride_, w, ni, stride_);
   for (int k = ni - 1; k >= 0; --k) {
-    const double s = rhs[k] - ChunkDot<kChunk>(B + k * stride_, w, k + 1, stride_);
-    w[k] = s * inv[k];
+    const double* row = B + k * stride_;
+    double s = c[k];
+    for (int q = k + 1; q < ni; ++q) s -= row[q] * interior[q];
+    interior[k] = s * inv[k];
   }
-  std::copy(w, w + ni, interior);
 }
 
 void CondensedSolver::BackMeshPoint(int k, const double* t, const double* x0, const double* x_next,

@@ -68,9 +68,11 @@ class CollocationSystem {
   int n_;
   CollocationScheme scheme_;
   // Row-major copies of the basis at the Gauss points (row k: the NCOL + 1
-  // weights of zeta_k), and h-independent norm weights w_k l_i(z_k).
+  // weights of zeta_k).
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> basis_rows_,
-      derivative_rows_, norm_rows_;
+      derivative_rows_;
+  // G_ii' = sum_k w_k l_i(z_k) l_i'(z_k) over the NCOL + 1 norm points.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gram_;
 };
 
 // sum_ij c_ij v_ij: a functional's value at node values v.

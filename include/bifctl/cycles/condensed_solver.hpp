@@ -100,7 +100,6 @@ class CondensedSolver {
   int n_ = 0, ntst_ = 0, ncol_ = 0, e_ = 0;
   // Row updates work on chunks of this many columns (a 256-bit register).
   static constexpr int kChunk = 4;
-  static constexpr int RoundUp(int count) { return (count + kChunk - 1) / kChunk * kChunk; }
   int rows_ = 0, cols_ = 0, stride_ = 0, interior_ = 0;
   std::vector<double> blocks_;          // ntst blocks of rows_ x stride_, row-major
   std::vector<double> lower_;           // one interval's multipliers during Factor()
