@@ -168,7 +168,9 @@ TEST(CondensedSolver, AgreesWithADenseSolve) {
   std::mt19937 random(7);
   std::normal_distribution<double> normal;
   for (const auto& [n, ntst, ncol] :
-       {std::tuple{3, 6, 4}, std::tuple{2, 1, 2}, std::tuple{4, 5, 7}}) {
+       {std::tuple{3, 6, 4}, std::tuple{2, 1, 2}, std::tuple{4, 5, 7},
+        // Past the fixed-dimension kernels (n <= 8): the run-time path.
+        std::tuple{9, 4, 3}, std::tuple{11, 3, 5}}) {
     const int e = 2;
     CondensedSolver solver(n, ntst, ncol, e);
     const int nodes = ntst * ncol + 1;

@@ -5,6 +5,7 @@
 // form at the expected orders, a start from a time series and the explicit
 // end of a branch whose period grows without bound, and the HP115 wing-rock
 // orbits against direct time integration (simulate/).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -115,6 +116,42 @@ TEST(CycleContinuation, WithoutKeepingOrbitsOnlySpecialPointsAndTheLastHaveThem)
     }
   }
   EXPECT_GT(stripped, 5);
+}
+
+TEST(CycleContinuation, ModelsBeyondTheFixedDimensionKernelsGiveTheClosedForm) {
+  // The planar Hopf oscillator x' = mu x - y - x (x^2 + y^2), y' = x + mu y -
+  // y (x^2 + y^2) (orbits of radius sqrt(mu), period 2 pi, multiplier
+  // exp(-4 pi mu)) coupled one way into eight stable states z_k' = -k z_k + x^2:
+  // ten states, past the kernels instantiated for n <= 8. The z_k follow x^2
+  // and their multipliers are exp(-2 pi k).
+  std::string text = "[states]\nx = 0\ny = 0\n";
+  for (int k = 1; k <= 8; ++k) text += fmt::format("z{} = 0\n", k);
+  text += "[parameters]\nmu = 0.05\n[equations]\n";
+  text += "x = \"mu*x - y - x*(x^2 + y^2)\"\ny = \"x + mu*y - y*(x^2 + y^2)\"\n";
+  for (int k = 1; k <= 8; ++k) text += fmt::format("z{} = \"-{}*z{} + x^2\"\n", k, k, k);
+  const auto model = ModelFromText(text);
+  CycleOptions o;
+  o.ntst = 30;
+  o.parameter_min = -0.1;
+  o.parameter_max = 0.3;
+  o.newton_tolerance = 1e-11;
+  o.user_values = {0.2};
+  const CycleBranch b = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  ASSERT_EQ(b.termination, CycleTermination::kParameterBound) << b.message;
+  const auto user = Points(b, CyclePointType::kUserValue);
+  ASSERT_EQ(user.size(), 1u);
+  const CyclePoint& p = *user[0];
+  EXPECT_NEAR(p.parameter, 0.2, 1e-12);
+  EXPECT_NEAR(p.Amplitude(0), std::sqrt(0.2), 1e-9);
+  EXPECT_NEAR(p.Amplitude(1), std::sqrt(0.2), 1e-9);
+  EXPECT_NEAR(p.period(), 2 * M_PI, 1e-9);
+  const Eigen::VectorXcd mu = p.multipliers.Nontrivial();
+  ASSERT_EQ(mu.size(), 9);
+  // The radial multiplier exp(-4 pi mu) is the largest nontrivial one.
+  double largest = 0.0;
+  for (int i = 0; i < mu.size(); ++i) largest = std::max(largest, std::abs(mu[i]));
+  EXPECT_NEAR(largest / std::exp(-4 * M_PI * 0.2), 1.0, 1e-6);
+  EXPECT_EQ(p.multipliers.stability, Stability::kStable);
 }
 
 TEST(CycleContinuation, FindsTheNeimarkSackerPointOfAProductSystem) {

@@ -747,7 +747,8 @@ void CycleContinuation::Step() {
     return;
   }
   // Step adaptation: the chord iteration contracts by a factor that grows
-  // in proportion to the step; aim at 0.3 (quick, reliable convergence).
+  // in proportion to the step; aim at 0.45 (a chord iteration costs a
+  // sixth of a factorization, so longer steps with one iteration more pay).
   double factor = 2.0;
   if (iterations > 1 && contraction > 0) factor = std::clamp(0.45 / contraction, 0.5, 2.0);
   if (iterations >= o.newton_max_iterations - 2) factor = std::min(factor, 0.5);
