@@ -191,6 +191,42 @@ TEST(F16Derivatives, JacobianMatchesFiniteDifferencesAwayFromBreakpoints) {
   }
 }
 
+TEST(F16Derivatives, OneVectorModePassEqualsOneDualPassPerColumn) {
+  REQUIRE_F16_DATA();
+  for (Interpolation interpolation : {Interpolation::kLinear, Interpolation::kCubicSpline}) {
+    for (F16Form form : {F16Form::kFull, F16Form::kFlight}) {
+      const F16Model model(form, LoadF16Tables(kDataDir, interpolation));
+      OperatingPoint at = OperatingPoint::Defaults(model);
+      at.x[0] = 420.0;
+      at.x[1] = 0.31;  // alpha 17.8 deg
+      at.x[2] = -0.07;
+      const int n = static_cast<int>(at.x.size());
+      const int elevator = model.info().ParameterIndex("elevator");
+      at.p[elevator] = -0.1;
+      Eigen::VectorXd f(n);
+      Eigen::MatrixXd vector_mode(n, n + 1);
+      ASSERT_TRUE(model.EvaluateJacobian(at.x.data(), at.p.data(), at.u.data(), elevator, f.data(),
+                                         vector_mode.data()));
+      // Column by column with dual numbers, as without the capability.
+      std::vector<Dual> x(at.x.data(), at.x.data() + n), p(at.p.data(), at.p.data() + at.p.size()),
+          u(at.u.data(), at.u.data() + at.u.size()), out(n);
+      for (int j = 0; j <= n; ++j) {
+        Dual& seeded = j < n ? x[j] : p[elevator];
+        seeded[1] = 1.0;
+        model.Evaluate(x.data(), p.data(), u.data(), out.data());
+        seeded[1] = 0.0;
+        for (int i = 0; i < n; ++i) {
+          EXPECT_EQ(vector_mode(i, j), out[i][1])
+              << ToString(interpolation) << " " << i << ", " << j;
+          EXPECT_EQ(f[i], out[i][0]);
+        }
+      }
+      // The plain double evaluation takes a few shortcuts of its own.
+      EXPECT_LT((f - Rhs(model, at)).norm(), 1e-12 * f.norm());
+    }
+  }
+}
+
 TEST(F16Derivatives, LinearTablesReportTheBreakpointWhereTheDerivativeJumps) {
   REQUIRE_F16_DATA();
   const F16Model model(F16Form::kFlight, LoadF16Tables(kDataDir, Interpolation::kLinear));

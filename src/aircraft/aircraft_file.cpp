@@ -20,6 +20,7 @@
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/expression.hpp"
+#include "bifctl/model/gradient.hpp"
 #include "bifctl/model/tape.hpp"
 #include "bifctl/model/values.hpp"
 
@@ -1372,6 +1373,15 @@ void AircraftModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* 
 void AircraftModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                              ComplexJet3* f) const {
   Rhs(x, p, u, f);
+}
+
+bool AircraftModel::EvaluateJacobian(const double* x, const double* p, const double* u,
+                                     int parameter, double* f, double* jacobian) const {
+  const ModelInfo& model_info = info();
+  return VectorModeJacobian(
+      model_info.state_count(), model_info.parameter_count(), model_info.input_count(), x, p, u,
+      parameter, f, jacobian,
+      [this](const auto* xs, const auto* ps, const auto* us, auto* fs) { Rhs(xs, ps, us, fs); });
 }
 
 bool IsAircraftFile(const std::string& path) {

@@ -15,6 +15,7 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/gradient.hpp"
 
 namespace bifctl {
 
@@ -380,6 +381,13 @@ void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   f[12] = F16PowerRate(power, commanded_power);
 }
 
+bool F16Model::EvaluateJacobian(const double* x, const double* p, const double* u, int parameter,
+                                double* f, double* jacobian) const {
+  return VectorModeJacobian(
+      info_.state_count(), info_.parameter_count(), info_.input_count(), x, p, u, parameter, f,
+      jacobian,
+      [this](const auto* xs, const auto* ps, const auto* us, auto* fs) { Rhs(xs, ps, us, fs); });
+}
 void F16Model::Evaluate(const double* x, const double* p, const double* u, double* f) const {
   Rhs(x, p, u, f);
 }

@@ -56,6 +56,8 @@ class AircraftModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
+                        double* jacobian) const override;
   std::vector<std::string> EquationText() const override;
 
   AircraftForm form() const;

@@ -4,6 +4,7 @@
 // derivatives flow through.
 #pragma once
 
+#include "bifctl/model/gradient.hpp"
 #include "bifctl/model/jet.hpp"
 
 namespace bifctl {
@@ -12,6 +13,10 @@ inline double BaseValue(double x) { return x; }
 template <class S, int K>
 double BaseValue(const Jet<S, K>& x) {
   return x.base();
+}
+template <int N>
+double BaseValue(const Gradient<N>& x) {
+  return x.value();
 }
 
 }  // namespace bifctl
