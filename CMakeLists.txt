@@ -15,21 +15,24 @@ option(BIFCTL_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # the vector instructions of that processor (AVX2 for the collocation
 # kernels; not AVX-512, whose Eigen paths GCC 12 warns about and which buys
 # nothing at these small sizes); OFF gives a portable x86-64 build.
-# Multiply-adds are not fused behind the code's back (GCC would in C++
-# mode), so bifctl's own loops round the same either way.
 option(BIFCTL_NATIVE "Optimise for the processor of the building machine" ON)
 
 include(CheckCXXCompilerFlag)
 if(BIFCTL_NATIVE)
   check_cxx_compiler_flag(-march=native BIFCTL_HAS_MARCH_NATIVE)
   if(BIFCTL_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native -ffp-contract=off)
+    add_compile_options(-march=native)
     check_cxx_compiler_flag(-mno-avx512f BIFCTL_HAS_NO_AVX512)
     if(BIFCTL_HAS_NO_AVX512)
       add_compile_options(-mno-avx512f)
     endif()
   endif()
 endif()
+# No multiply-add is fused behind the code's back (GCC does by default in C++
+# where the processor has them), so that one evaluation rounds the same on
+# every path: vector-mode Jacobians equal the per-column dual passes to the
+# bit. The condensation kernels fuse explicitly (std::fma).
+add_compile_options(-ffp-contract=off)
 # Math functions never report through errno here, so the compiler may inline
 # sqrt and merge sin and cos of one argument into one sincos call.
 add_compile_options(-fno-math-errno)

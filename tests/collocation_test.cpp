@@ -45,6 +45,12 @@ TEST(LagrangeBasis, InterpolatesAndDifferentiatesPolynomialsExactly) {
                   degree * std::pow(z - 0.3, degree - 1), 1e-11);
       EXPECT_NEAR(LagrangeBasis(degree, z).sum(), 1.0, 1e-14);
     }
+    // At the nodes: exactly the unit vectors (remeshing onto shared mesh
+    // points copies the values unchanged).
+    for (int j = 0; j <= degree; ++j) {
+      const Eigen::VectorXd l = LagrangeBasis(degree, static_cast<double>(j) / degree);
+      EXPECT_EQ(l, Eigen::VectorXd::Unit(degree + 1, j)) << degree << " " << j;
+    }
   }
 }
 

@@ -67,6 +67,14 @@ void LagrangeWeights(int degree, double z, double* l) {
   }
   double factor[kMax + 1], prefix[kMax + 2];
   for (int j = 0; j <= degree; ++j) factor[j] = z - static_cast<double>(j) / degree;
+  // At a node the weights are exactly that node's unit vector (the products
+  // below would give 1 only to a few ulps).
+  for (int j = 0; j <= degree; ++j) {
+    if (factor[j] == 0.0) {
+      for (int i = 0; i <= degree; ++i) l[i] = i == j ? 1.0 : 0.0;
+      return;
+    }
+  }
   prefix[0] = 1.0;
   for (int j = 0; j <= degree; ++j) prefix[j + 1] = prefix[j] * factor[j];
   double suffix = 1.0;

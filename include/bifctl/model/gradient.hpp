@@ -81,7 +81,9 @@ class Gradient {
 };
 
 // The derivatives below are written as jet.hpp's first Taylor coefficients
-// are, operation for operation, so that results agree with Dual to the bit.
+// are, operation for operation, so that results agree with Dual to the bit
+// wherever the derivatives are finite (where one is infinite, as for sqrt
+// at 0, Dual's value becomes NaN, inf * 0, and this one keeps the value).
 template <int N>
 Gradient<N> reciprocal(const Gradient<N>& a) {
   const double x = a.value();
