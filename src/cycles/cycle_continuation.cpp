@@ -129,6 +129,10 @@ struct CycleContinuation::State {
   Eigen::MatrixXd phase_row;  // phase condition with reference current.y
   LinearRow arclength_row;    // <current.t, .>, target for step 0
   double step = 0.0;
+  // The tangent at the previous point and the step from it: the predictor
+  // adds the curvature term (ds^2 / 2) dt/ds from their difference.
+  CycleState previous_t;
+  double previous_step = 0.0;
   int steps = 0;
   int steps_since_adapt = 0;
   double first_period = 0.0;
@@ -594,6 +598,17 @@ void CycleContinuation::Step() {
   double step_length = 0.0;
   for (;;) {
     CycleState y = Combine(s.current.y, s.step, s.current.t);
+    if (s.previous_step > 0) {
+      if (s.previous_t.orbit.mesh.size() != s.current.t.orbit.mesh.size() ||
+          s.previous_t.orbit.mesh != s.current.t.orbit.mesh)
+        s.previous_t = RemeshState(s.previous_t, s.current.t.orbit.mesh);
+      // Only while the branch bends gently: where the tangent turns fast
+      // (near a branch point) the extrapolation is no better than the line.
+      if (s.Weighted(s.current.t, s.previous_t) > 0.95) {
+        const double c = 0.5 * s.step * s.step / s.previous_step;
+        y = Combine(y, c, Combine(s.current.t, -1.0, s.previous_t));
+      }
+    }
     LinearRow row = s.arclength_row;
     row.target += s.step;
     bool converged = s.Correct(&y, s.phase_row, row, s.chord_valid ? &s.current_solver : nullptr,
@@ -713,6 +728,8 @@ void CycleContinuation::Step() {
     branch.points.push_back(std::move(point));
   }
   branch.points.push_back(s.MakePoint(*next, CyclePointType::kRegular, s0 + step_length));
+  s.previous_t = s.current.t;
+  s.previous_step = at_bound ? 0.0 : step_length;
   s.current = std::move(*next);
   std::swap(s.current_solver, s.next_solver);
   s.skip_events_once = false;

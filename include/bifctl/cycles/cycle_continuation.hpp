@@ -3,7 +3,8 @@
 // equilibrium continuation: an iterator over its state with a thin batch
 // loop, events located on the branch, and an explicit termination.
 //
-// Each step: tangent predictor; Newton-chord corrector on the collocation
+// Each step: tangent predictor with a curvature term (from the last two
+// tangents); Newton-chord corrector on the collocation
 // equations, periodicity, the integral phase condition
 // int_0^1 u(s).u_k'(s) ds = 0 (u_k the previous orbit) and the
 // pseudo-arclength condition
