@@ -83,6 +83,26 @@ TEST_F(CliTest, InfoAndEquilibrium) {
   EXPECT_NE(r.output.find("1.5"), std::string::npos);  // y = b/a
 }
 
+// A run declares only the command it names; help, --version and a name
+// that is no command still see all of them.
+TEST_F(CliTest, HelpListsEveryCommandAndEachCommandKeepsItsOptions) {
+  Result r = RunBifctl("--help");
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* name : {"info", "equilibrium", "continue", "hopf", "cycles", "simulate", "basin",
+                           "design", "trim", "report"})
+    EXPECT_NE(r.output.find(std::string("  ") + name), std::string::npos) << name;
+  r = RunBifctl("cycles --help");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--ntst"), std::string::npos);
+  EXPECT_EQ(r.output.find("--target-beta2"), std::string::npos);  // design's, not declared
+  r = RunBifctl("--version");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("bifctl 0.1.0"), std::string::npos);
+  r = RunBifctl("cycle hp115");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("error"), std::string::npos);
+}
+
 TEST_F(CliTest, ContinueWithBranchSwitchingOnLorenz) {
   const Result r = RunBifctl(
       "continue lorenz --param rho --from 0.5 --to 30 --x0 x=0 "

@@ -13,29 +13,13 @@ namespace {
 
 using Complex = std::complex<double>;
 
-// A model that uses every function of the expression language.
-constexpr const char* kEveryFunction = R"toml(
-[states]
-x = 0.3
-y = -0.4
-z = 0.2
-[parameters]
-a = 0.7
-b = 1.3
-[inputs]
-u = 0
-[equations]
-x = "sin(a*x)*cos(y) + tan(z) - x^3 + u*y + atan2(y, 1 + x^2)"
-y = "asin(0.5*x) + acos(0.3*y) + atan(z*b) + exp(-x*y) + log(2 + z)"
-z = "sqrt(1 + x^2) + sinh(y)*cosh(z) + tanh(b*x) + abs(y - 2) + min(x, 0.9) + max(y, -2) + x^b"
-)toml";
-
 class DerivativesTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     const std::string& name = GetParam();
-    model_ = name == "every_function" ? ModelPtr(testing::ModelFromText(kEveryFunction))
-                                      : LoadModel(name);
+    model_ = name == "every_function"
+                 ? ModelPtr(testing::ModelFromText(testing::kEveryFunctionModel))
+                 : LoadModel(name);
   }
   OperatingPoint RandomPoint(std::mt19937& rng) const {
     std::uniform_real_distribution<double> d(-0.3, 0.3);

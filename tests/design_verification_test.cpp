@@ -51,8 +51,7 @@ TEST(DesignVerification, Hp115WingRockAmplitudeAtAlpha025IsAtLeastHalved) {
       << "open " << open_orbit.amplitude[beta] << ", closed " << closed_orbit.amplitude[beta];
   // Both orbits near their normal-form predictions (leading order).
   EXPECT_NEAR(open_orbit.amplitude[beta] / open_hopf.PredictedAmplitude(0.25, beta), 1.0, 0.1);
-  EXPECT_NEAR(closed_orbit.amplitude[beta] / closed_hopf.PredictedAmplitude(0.25, beta), 1.0,
-              0.1);
+  EXPECT_NEAR(closed_orbit.amplitude[beta] / closed_hopf.PredictedAmplitude(0.25, beta), 1.0, 0.1);
   // The roll-angle oscillation, the pilot's wing rock, shrinks as much.
   EXPECT_LE(closed_orbit.amplitude[3], 0.5 * open_orbit.amplitude[3]);
 }

@@ -104,25 +104,10 @@ Eigen::MatrixXd DualJacobian(const Model& model, const OperatingPoint& at, int p
 }
 
 TEST(Gradient, ModelsGiveTheirJacobianInOnePassExactlyAsDirectionByDirection) {
-  const std::string every_function = R"toml(
-[states]
-x = 0.3
-y = -0.4
-z = 0.2
-[parameters]
-a = 0.7
-b = 1.3
-[inputs]
-u = 0.1
-[equations]
-x = "sin(a*x)*cos(y) + tan(z) - x^3 + u*y + atan2(y, 1 + x^2) + (x*y)/(2 + z)"
-y = "asin(0.5*x) + acos(0.3*y) + atan(z*b) + exp(-x*y) + log(2 + z) + y^-2"
-z = "sqrt(1 + x^2) + sinh(y)*cosh(z) + tanh(b*x) + abs(y - 2) + min(x, 0.9) + max(y, -2) + x^b"
-)toml";
   const std::vector<std::pair<std::string, ModelPtr>> models = {
       {"hp115 (C++)", LoadModel("hp115")},
       {"lorenz (C++)", LoadModel("lorenz")},
-      {"every function (text)", testing::ModelFromText(every_function)},
+      {"every function (text)", testing::ModelFromText(testing::kEveryFunctionModel)},
   };
   for (const auto& [name, model] : models) {
     const OperatingPoint at = OperatingPoint::Defaults(*model);

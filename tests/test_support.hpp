@@ -17,6 +17,23 @@ inline std::shared_ptr<TextModel> ModelFromText(const std::string& text) {
   return TextModel::LoadString(text, "test.toml");
 }
 
+// A model that uses every function and operator of the expression language.
+inline constexpr const char* kEveryFunctionModel = R"toml(
+[states]
+x = 0.3
+y = -0.4
+z = 0.2
+[parameters]
+a = 0.7
+b = 1.3
+[inputs]
+u = 0.1
+[equations]
+x = "sin(a*x)*cos(y) + tan(z) - x^3 + u*y + atan2(y, 1 + x^2) + (x*y)/(2 + z)"
+y = "asin(0.5*x) + acos(0.3*y) + atan(z*b) + exp(-x*y) + log(2 + z) + y^-2"
+z = "sqrt(1 + x^2) + sinh(y)*cosh(z) + tanh(b*x) + abs(y - 2) + min(x, 0.9) + max(y, -2) + x^b"
+)toml";
+
 inline std::string SourcePath(const std::string& relative) {
   return std::string(BIFCTL_SOURCE_DIR) + "/" + relative;
 }

@@ -20,7 +20,6 @@
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/expression.hpp"
-#include "bifctl/model/gradient.hpp"
 #include "bifctl/model/tape.hpp"
 #include "bifctl/model/values.hpp"
 
@@ -1361,29 +1360,6 @@ void AircraftModel::Rhs(const T* x, const T* par, const T* u, T* f) const {
   if (power_state) f[12] = F16PowerRate(power, commanded_power);
 }
 
-void AircraftModel::Evaluate(const double* x, const double* p, const double* u, double* f) const {
-  Rhs(x, p, u, f);
-}
-void AircraftModel::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const {
-  Rhs(x, p, u, f);
-}
-void AircraftModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const {
-  Rhs(x, p, u, f);
-}
-void AircraftModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
-                             ComplexJet3* f) const {
-  Rhs(x, p, u, f);
-}
-
-bool AircraftModel::EvaluateJacobian(const double* x, const double* p, const double* u,
-                                     int parameter, double* f, double* jacobian) const {
-  const ModelInfo& model_info = info();
-  return VectorModeJacobian(
-      model_info.state_count(), model_info.parameter_count(), model_info.input_count(), x, p, u,
-      parameter, f, jacobian,
-      [this](const auto* xs, const auto* ps, const auto* us, auto* fs) { Rhs(xs, ps, us, fs); });
-}
-
 bool IsAircraftFile(const std::string& path) {
   if (path.ends_with(".aircraft.toml")) return true;
   std::ifstream in(path);
@@ -1395,5 +1371,7 @@ bool IsAircraftFile(const std::string& path) {
   }
   return false;
 }
+
+template class GenericModel<AircraftModel>;
 
 }  // namespace bifctl

@@ -15,7 +15,6 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
-#include "bifctl/model/gradient.hpp"
 
 namespace bifctl {
 
@@ -381,27 +380,6 @@ void F16Model::Rhs(const T* x, const T* par, const T* u, T* f) const {
   f[12] = F16PowerRate(power, commanded_power);
 }
 
-bool F16Model::EvaluateJacobian(const double* x, const double* p, const double* u, int parameter,
-                                double* f, double* jacobian) const {
-  return VectorModeJacobian(
-      info_.state_count(), info_.parameter_count(), info_.input_count(), x, p, u, parameter, f,
-      jacobian,
-      [this](const auto* xs, const auto* ps, const auto* us, auto* fs) { Rhs(xs, ps, us, fs); });
-}
-void F16Model::Evaluate(const double* x, const double* p, const double* u, double* f) const {
-  Rhs(x, p, u, f);
-}
-void F16Model::Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const {
-  Rhs(x, p, u, f);
-}
-void F16Model::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const {
-  Rhs(x, p, u, f);
-}
-void F16Model::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
-                        ComplexJet3* f) const {
-  Rhs(x, p, u, f);
-}
-
 std::vector<std::string> F16Model::EquationText() const {
   std::vector<std::string> text;
   for (const Symbol& s : info_.states) {
@@ -476,5 +454,7 @@ BIFCTL_INSTANTIATE(Dual)
 BIFCTL_INSTANTIATE(Jet2)
 BIFCTL_INSTANTIATE(ComplexJet3)
 #undef BIFCTL_INSTANTIATE
+
+template class GenericModel<F16Model>;
 
 }  // namespace bifctl

@@ -46,7 +46,7 @@ Branch ContinueWithProgress(ModelPtr model, const OperatingPoint& start, int par
 std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int parameter,
                                     double* from_out, std::ostream* progress) {
   OperatingPoint start = s.at;
-  const double from = b.from.empty() ? start.p[parameter] : ParseOptionValue(b.from, "--from");
+  const double from = b.From(start.p[parameter]);
   const double to = ParseOptionValue(b.to, "--to");
   start.p[parameter] = from;
   *from_out = from;

@@ -26,6 +26,10 @@ void AddCommonOptions(CLI::App* cmd, CommonArgs* a, bool with_csv) {
   if (with_csv) cmd->add_option("--csv", a->csv_path, "write a table as CSV");
 }
 
+double BranchArgs::From(double current) const {
+  return from.empty() ? current : ParseOptionValue(from, "--from");
+}
+
 void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_option("--param", b->parameter, "continuation parameter")->required();
   cmd->add_option("--from", b->from, "start value (default: current value)");

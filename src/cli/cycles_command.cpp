@@ -47,8 +47,7 @@ class CyclesCommand : public Command {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
     const int parameter = info.ParameterIndex(branch_.parameter);
-    const double from =
-        branch_.from.empty() ? s.at.p[parameter] : ParseOptionValue(branch_.from, "--from");
+    const double from = branch_.From(s.at.p[parameter]);
     const double to = ParseOptionValue(branch_.to, "--to");
     if (from == to) throw InputError("--from and --to must differ");
     HopfOptions hopf_options;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "bifctl/linalg/fixed_dimension.hpp"
+#include "bifctl/linalg/small_buffer.hpp"
 
 namespace bifctl {
 
@@ -149,13 +150,8 @@ Eigen::MatrixXd CollocationSystem::PhaseRow(const PeriodicOrbit& reference) cons
     const int N = reference.ntst(), m = scheme_.ncol;
     Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, reference.node_count());
     // c_i += sum_k w_k l_i(zeta_k) u_ref'(zeta_k) h, with h u_ref' = nodes l'.
-    double derivative[64];
-    std::vector<double> heap;
-    double* du = derivative;
-    if (n > 64) {
-      heap.resize(n);
-      du = heap.data();
-    }
+    SmallBuffer<kMaxFixedDimension> derivative(n);
+    double* du = derivative.data();
     for (int j = 0; j < N; ++j) {
       const double* nodes = reference.nodes.data() + static_cast<size_t>(j) * m * n;
       double* out = c.data() + static_cast<size_t>(j) * m * n;
@@ -205,13 +201,8 @@ double CollocationSystem::InnerProduct(const PeriodicOrbit& a, const PeriodicOrb
   return WithDimension(n_, [&]<int D>() {
     const int n = D > 0 ? D : n_;
     const int N = a.ntst(), m = scheme_.ncol;
-    double buffer[64];
-    std::vector<double> heap;
-    double* gb = buffer;
-    if (n > 64) {
-      heap.resize(n);
-      gb = heap.data();
-    }
+    SmallBuffer<kMaxFixedDimension> buffer(n);
+    double* gb = buffer.data();
     double sum = 0.0;
     for (int j = 0; j < N; ++j) {
       const double h = a.mesh[j + 1] - a.mesh[j];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "bifctl/linalg/fixed_dimension.hpp"
+#include "bifctl/linalg/small_buffer.hpp"
 
 namespace bifctl {
 
@@ -157,6 +158,9 @@ bool CondensedSolver::Factor() {
     // running relation E x_0 + F x_k + G p = g lives in the top rows of the
     // next workspace.
     const int wc = stage2_cols_;
+    // s_q of each reflector (below), reused.
+    SmallBuffer<64> sums_buffer(wc);
+    double* sums = sums_buffer.data();
     auto condensed = [&](int j, int r) {
       return &blocks_[static_cast<size_t>(j) * rows_ * stride +
                       static_cast<size_t>(ni + r) * stride];
@@ -205,8 +209,6 @@ bool CondensedSolver::Factor() {
         head[c] = x0 - alpha;
         tau[c] = 1.0 / (alpha * (alpha - x0));
         // s_q = tau (head W[c][q] + sum_r W[r][c] W[r][q]) for all q > c.
-        double s[64];
-        double* sums = wc <= 64 ? s : new double[wc];
         for (int q = c + 1; q < wc; ++q) sums[q] = head[c] * W[c * wc + q];
         for (int r = c + 1; r < 2 * n; ++r) {
           const double v = W[r * wc + c];
@@ -222,7 +224,6 @@ bool CondensedSolver::Factor() {
           double* row = W + r * wc;
           for (int q = c + 1; q < wc; ++q) row[q] -= sums[q] * v;
         }
-        if (sums != s) delete[] sums;
         W[c * wc + c] = alpha;
         stage2_inverse_[static_cast<size_t>(k - 1) * n + c] = 1.0 / alpha;
       }
@@ -271,13 +272,8 @@ void CondensedSolver::SetBorderRow(int b, const Eigen::MatrixXd& coefficients) {
     double* fill = &border_fill_[static_cast<size_t>(b) * e];
     std::fill(fill, fill + e, 0.0);
     // Stage 1: eliminate the interior-node coefficients with the U rows.
-    alignas(32) double stack_row[256];
-    std::vector<double> heap_row;
-    double* row = stack_row;
-    if (stride > 256) {
-      heap_row.resize(stride);
-      row = heap_row.data();
-    }
+    SmallBuffer<256> row_buffer(stride);
+    double* row = row_buffer.data();
     for (int j = 0; j < ntst_; ++j) {
       const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride];
       const double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
@@ -386,15 +382,9 @@ void CondensedSolver::BackInterval(int j, const double* rhs, const double* x_lef
   // and the extras, for every row at once (independent dot products over
   // whole chunks: the unknowns, zero-padded, in the block's column order,
   // the interior ones zero); then the triangular solve.
-  alignas(32) double stack[2 * 256];
-  std::vector<double> heap;
-  double* w = stack;
-  if (stride_ + ni > 2 * 256) {
-    heap.resize(stride_ + ni);
-    w = heap.data();
-  }
+  SmallBuffer<2 * 256> buffer(stride_ + ni);
+  double* w = buffer.data();
   double* c = w + stride_;
-  std::fill(w, w + stride_, 0.0);
   std::copy(x_left, x_left + n, w + ni);
   std::copy(x_right, x_right + n, w + ni + n);
   std::copy(extra, extra + e_, w + ni + 2 * n);
@@ -454,13 +444,8 @@ bool CondensedSolver::Solve(const Eigen::MatrixXd& rhs_collocation,
     // Stage 2 right-hand sides: t_k (kept) and the running g.
     Eigen::MatrixXd& t = t_work_;
     t.resize(n, std::max(ntst_, 1));
-    double y[128] = {};  // zeroed: the compiler cannot see every read follows a write
-    std::vector<double> heap;
-    double* yk = y;
-    if (2 * n > 128) {
-      heap.resize(2 * n);
-      yk = heap.data();
-    }
+    SmallBuffer<128> y(2 * n);
+    double* yk = y.data();
     std::copy(rhs.col(0).data() + ni, rhs.col(0).data() + ni + n, yk);
     for (int k = 1; k < ntst_; ++k) {
       const double* W = &stage2_[static_cast<size_t>(k - 1) * 2 * n * wc];

@@ -17,6 +17,7 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/table.hpp"
 #include "bifctl/aircraft/units.hpp"
+#include "bifctl/model/generic_model.hpp"
 #include "bifctl/model/model.hpp"
 
 namespace bifctl {
@@ -34,7 +35,7 @@ struct AircraftFileOptions {
 
 struct AircraftDefinition;  // what the file says, compiled (aircraft_file.cpp)
 
-class AircraftModel final : public Model {
+class AircraftModel final : public GenericModel<AircraftModel> {
  public:
   // InputError "file:line:column: field: message" (with the offending line)
   // for every malformed input: TOML syntax, a missing required field, a wrong
@@ -51,13 +52,6 @@ class AircraftModel final : public Model {
                                                    const AircraftFileOptions& options = {});
 
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u, double* f) const override;
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override;
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
-                ComplexJet3* f) const override;
-  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
-                        double* jacobian) const override;
   std::vector<std::string> EquationText() const override;
 
   AircraftForm form() const;
@@ -67,11 +61,15 @@ class AircraftModel final : public Model {
 
  private:
   AircraftModel(std::shared_ptr<const AircraftDefinition> definition, ModelInfo info);
+  friend class GenericModel<AircraftModel>;
   template <class T>
   void Rhs(const T* x, const T* p, const T* u, T* f) const;
   std::shared_ptr<const AircraftDefinition> definition_;
   ModelInfo info_;
 };
+
+// Rhs is defined in aircraft_file.cpp, which instantiates the evaluations.
+extern template class GenericModel<AircraftModel>;
 
 // True for a path ending in ".aircraft.toml" or a TOML file with a top-level
 // [aircraft] table (so that LoadModel can tell aircraft files from model

@@ -30,6 +30,7 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/table.hpp"
 #include "bifctl/model/derivatives.hpp"
+#include "bifctl/model/generic_model.hpp"
 #include "bifctl/model/model.hpp"
 
 namespace bifctl {
@@ -90,17 +91,10 @@ T F16PowerRate(const T& power, const T& commanded_power);
 // The forms are those of every aircraft model (reduced_forms.hpp).
 using F16Form = AircraftForm;
 
-class F16Model final : public Model {
+class F16Model final : public GenericModel<F16Model> {
  public:
   F16Model(F16Form form, std::shared_ptr<const F16Tables> tables);
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u, double* f) const override;
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override;
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
-                ComplexJet3* f) const override;
-  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
-                        double* jacobian) const override;
   std::vector<std::string> EquationText() const override;
 
   F16Form form() const { return form_; }
@@ -110,12 +104,16 @@ class F16Model final : public Model {
   std::optional<std::string> NonSmoothAt(const OperatingPoint& at) const;
 
  private:
+  friend class GenericModel<F16Model>;
   template <class T>
   void Rhs(const T* x, const T* p, const T* u, T* f) const;
   F16Form form_;
   std::shared_ptr<const F16Tables> tables_;
   ModelInfo info_;
 };
+
+// Rhs is defined in f16.cpp, which instantiates the evaluations.
+extern template class GenericModel<F16Model>;
 
 // The F-16 built-in of a name (see above), or nullptr if the name is not one.
 ModelPtr MakeF16Model(const std::string& name);

@@ -39,6 +39,9 @@ struct BranchArgs {
   bool switch_branches = false;
   int every = 0;
   bool quiet = false;  // --quiet: no progress bar
+  // The value of --from, or `current` (the parameter's value in the model)
+  // when it is not given.
+  double From(double current) const;
 };
 void AddBranchOptions(CLI::App* cmd, BranchArgs* args, bool to_required);
 

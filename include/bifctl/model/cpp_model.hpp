@@ -12,8 +12,7 @@
 #include <concepts>
 #include <utility>
 
-#include "bifctl/model/gradient.hpp"
-#include "bifctl/model/model.hpp"
+#include "bifctl/model/generic_model.hpp"
 
 namespace bifctl {
 
@@ -29,32 +28,15 @@ concept CppModelDefinition = std::copy_constructible<M> &&
 };
 
 template <CppModelDefinition M>
-class CppModel final : public Model {
+class CppModel final : public GenericModel<CppModel<M>> {
  public:
   explicit CppModel(M definition = M()) : definition_(std::move(definition)), info_(M::Info()) {
     info_.source = "built-in";
   }
   const ModelInfo& info() const override { return info_; }
-  void Evaluate(const double* x, const double* p, const double* u, double* f) const override {
+  template <class T>
+  void Rhs(const T* x, const T* p, const T* u, T* f) const {
     definition_.Rhs(x, p, u, f);
-  }
-  void Evaluate(const Dual* x, const Dual* p, const Dual* u, Dual* f) const override {
-    definition_.Rhs(x, p, u, f);
-  }
-  void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override {
-    definition_.Rhs(x, p, u, f);
-  }
-  void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
-                ComplexJet3* f) const override {
-    definition_.Rhs(x, p, u, f);
-  }
-  bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
-                        double* jacobian) const override {
-    return VectorModeJacobian(info_.state_count(), info_.parameter_count(), info_.input_count(), x,
-                              p, u, parameter, f, jacobian,
-                              [this](const auto* xs, const auto* ps, const auto* us, auto* fs) {
-                                definition_.Rhs(xs, ps, us, fs);
-                              });
   }
   std::vector<std::string> EquationText() const override {
     if constexpr (requires { M::EquationText(); }) {
