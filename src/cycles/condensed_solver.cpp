@@ -433,6 +433,8 @@ bool CondensedSolver::Solve(const Eigen::MatrixXd& rhs_collocation,
     Eigen::VectorXd rb = rhs_border;
     for (int j = 0; j < ntst_; ++j) {
       double* r = rhs.col(j).data();
+      // A zero right-hand side (the tangent's) stays zero.
+      if (std::all_of(r, r + rows_, [](double v) { return v == 0.0; })) continue;
       ForwardInterval(j, r);
       const double* W = &border_interval_[static_cast<size_t>(j) * e_ * ni];
       for (int b = 0; b < e_; ++b) {

@@ -83,7 +83,6 @@ struct PointData {
   Eigen::MatrixXd tangent_row;
   CycleState t;  // unit tangent in the weighted norm
   FloquetMultipliers multipliers;
-  OrbitMeasures measures;
   double psi_bp = 0.0, psi_pd = 0.0, psi_ns = 0.0;
   bool multipliers_trusted() const { return multipliers.trivial_error < kTrivialMultiplierTrust; }
 };
@@ -121,11 +120,15 @@ struct CycleContinuation::State {
   // Factored at current.y with the corrector's rows (chord matrix).
   CondensedSolver current_solver;
   bool chord_valid = false;
-  // Factored at the next point (its tangent and multipliers); and one for
-  // everything transient: the corrector's fresh Jacobians and the points
-  // analysed while locating events (never both in use at once; each solver
-  // is a few hundred KB, and fresh memory is slow to touch).
-  CondensedSolver next_solver, scratch_solver;
+  // Factored at the next point (its tangent and multipliers), and before
+  // that the corrector's fresh Jacobians. Event location also analyses its
+  // iterates here (next_solver_spent), and the next point is factored again
+  // afterwards: one factorization per event step, where a third solver
+  // would be a few hundred KB more memory, slow to touch fresh. (Location
+  // keeps the chord of the current point: iterates near a branch point are
+  // nearly singular and make a poor chord.)
+  CondensedSolver next_solver;
+  bool next_solver_spent = false;
   Eigen::MatrixXd phase_row;  // phase condition with reference current.y
   LinearRow arclength_row;    // <current.t, .>, target for step 0
   double step = 0.0;
@@ -165,17 +168,18 @@ struct CycleContinuation::State {
 
   // Newton-chord on collocation, periodicity, phase and `row`. `chord` is a
   // factorization with these rows (or null: start with Newton). The matrix
-  // is refactored when the iteration contracts too slowly.
+  // is refactored (in `workspace`, which may be the chord) when the
+  // iteration contracts too slowly.
   bool Correct(CycleState* y, const Eigen::MatrixXd& phase, const LinearRow& row,
-               const CondensedSolver* chord, int* iterations, double* contraction = nullptr,
-               int max_iterations = 0) {
+               const CondensedSolver* chord, CondensedSolver* workspace, int* iterations,
+               double* contraction = nullptr, int max_iterations = 0) {
     if (contraction) *contraction = 0.0;
     if (max_iterations <= 0) max_iterations = options.newton_max_iterations;
     const CondensedSolver* solver = chord;
     bool fresh = false;
     if (!solver) {
-      if (!Refactor(*y, phase, row, &scratch_solver)) return false;
-      solver = &scratch_solver;
+      if (!Refactor(*y, phase, row, workspace)) return false;
+      solver = workspace;
       fresh = true;
     }
     Eigen::MatrixXd collocation, dnodes;
@@ -190,8 +194,8 @@ struct CycleContinuation::State {
       bool solved = solver->Solve(collocation, periodicity, border, &dnodes, &dextra);
       if (!solved) {
         if (fresh) return false;
-        if (!Refactor(*y, phase, row, &scratch_solver)) return false;
-        solver = &scratch_solver;
+        if (!Refactor(*y, phase, row, workspace)) return false;
+        solver = workspace;
         fresh = true;
         solved = solver->Solve(collocation, periodicity, border, &dnodes, &dextra);
         if (!solved) return false;
@@ -212,8 +216,8 @@ struct CycleContinuation::State {
       if (it >= 1 && size > 0.6 * previous) {
         // Slow contraction: a fresh Jacobian at this iterate.
         if (fresh && size > previous) return false;  // Newton itself diverges
-        if (!Refactor(*y, phase, row, &scratch_solver)) return false;
-        solver = &scratch_solver;
+        if (!Refactor(*y, phase, row, workspace)) return false;
+        solver = workspace;
         fresh = true;
       } else {
         fresh = false;
@@ -262,10 +266,12 @@ struct CycleContinuation::State {
     return true;
   }
 
-  // Jacobian, tangent (oriented by `reference`), multipliers and measures at
-  // a corrected point; leaves `solver` factored at y with the tangent rows.
+  // Jacobian, tangent (oriented by `reference`) and multipliers at a
+  // corrected point; leaves `solver` factored at y with the tangent rows.
   // `recorded` is the same solution on the mesh it was computed on, when y
-  // was put on a new one: it is the point's orbit and its measures.
+  // was put on a new one: it is the point's orbit. (Measures are taken only
+  // of the points recorded, in MakePoint, not of every iterate of a
+  // location.)
   std::optional<PointData> Analyse(const CycleState& y, const CycleState& reference,
                                    CondensedSolver* solver, bool with_tangent = true,
                                    const PeriodicOrbit* recorded = nullptr) const {
@@ -280,7 +286,6 @@ struct CycleContinuation::State {
         Rhs(system.model(), system.At(y.orbit.nodes.col(0), y.parameter));
     d.multipliers = ComputeFloquetMultipliers(solver->monodromy_left(), solver->monodromy_right(),
                                               options.multiplier_tolerance, &phase_shift);
-    d.measures = MeasureOrbit(d.recorded_orbit);
     d.psi_bp = BranchPointTest(d.multipliers);
     d.psi_pd = PeriodDoublingTest(d.multipliers);
     d.psi_ns = NeimarkSackerTest(d.multipliers);
@@ -365,12 +370,14 @@ struct CycleContinuation::State {
     // Near a branch point (the system is singular there) the iteration
     // converges only linearly: a larger budget than for a step.
     const int budget = 3 * options.newton_max_iterations;
-    if (!Correct(&y, phase_row, row, chord_valid ? &current_solver : nullptr, nullptr, nullptr,
-                 budget)) {
+    next_solver_spent = true;
+    if (!Correct(&y, phase_row, row, chord_valid ? &current_solver : nullptr, &next_solver, nullptr,
+                 nullptr, budget)) {
       // The chord iteration may contract too slowly here: Newton from the
       // same guess.
       y = guess;
-      if (!chord_valid || !Correct(&y, phase_row, row, nullptr, nullptr, nullptr, budget))
+      if (!chord_valid ||
+          !Correct(&y, phase_row, row, nullptr, &next_solver, nullptr, nullptr, budget))
         return std::nullopt;
     }
     if (need == Need::kState) {
@@ -379,7 +386,7 @@ struct CycleContinuation::State {
       d.recorded_orbit = y.orbit;
       return d;
     }
-    return Analyse(y, current.t, &scratch_solver, need == Need::kTangent);
+    return Analyse(y, current.t, &next_solver, need == Need::kTangent);
   }
 
   double Psi(const Event& e, const PointData& d) const {
@@ -406,6 +413,9 @@ struct CycleContinuation::State {
     std::optional<PointData> best;
     double best_sigma = 0.0;
     const Need need = NeedOf(e.type);
+    // Whether next_solver is factored at best (PointAt analyses there), so
+    // that the located point needs only its tangent.
+    bool solver_at_best = false;
     // User points cost only a corrector each: located to rounding.
     const double tolerance =
         (e.type == CyclePointType::kUserValue ? 1e-12 : options.locate_tolerance) *
@@ -419,11 +429,15 @@ struct CycleContinuation::State {
         d = PointAt(c, need);
         // Right at a branch point the corrector may fail: keep the best
         // iterate found so far.
-        if (!d) break;
+        if (!d) {
+          solver_at_best = false;
+          break;
+        }
       }
       const double fc = Psi(e, *d);
-      best = d;
+      best = std::move(d);
       best_sigma = c;
+      solver_at_best = need == Need::kMultipliers;
       if (fc == 0.0) break;
       if (e.type == CyclePointType::kUserValue &&
           std::abs(fc) < 1e-14 * std::max(1.0, std::abs(e.value)))
@@ -442,11 +456,17 @@ struct CycleContinuation::State {
       if (std::abs(b - a) < tolerance) break;
     }
     if (!best) return std::nullopt;
-    if (need != Need::kTangent) {
-      // The located point in full; exactly at a branch point the tangent is
-      // not defined, and the current one stands in.
-      auto full = Analyse(best->y, current.t, &scratch_solver);
-      if (!full) full = Analyse(best->y, current.t, &scratch_solver, false);
+    // The located point in full; exactly at a branch point the tangent is
+    // not defined, and the current one stands in.
+    if (solver_at_best) {
+      if (!Tangent(best->y, current.t, &next_solver, &*best)) {
+        best->t = current.t;
+        best->phase_row.resize(0, 0);
+        best->tangent_row.resize(0, 0);
+      }
+    } else if (need != Need::kTangent) {
+      auto full = Analyse(best->y, current.t, &next_solver);
+      if (!full) full = Analyse(best->y, current.t, &next_solver, false);
       if (!full) return std::nullopt;
       best = std::move(full);
     }
@@ -478,7 +498,7 @@ struct CycleContinuation::State {
     CyclePoint p;
     p.orbit = d.recorded_orbit;
     p.parameter = d.y.parameter;
-    p.measures = d.measures;
+    p.measures = MeasureOrbit(d.recorded_orbit);
     p.multipliers = d.multipliers;
     p.parameter_rate = d.t.parameter;
     p.arclength = arclength;
@@ -524,7 +544,7 @@ CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base,
       const Eigen::MatrixXd phase = s.system.PhaseRow(y.orbit);
       LinearRow row = s.RowAlong(reference);
       row.target = row.Value(y);
-      if (!s.Correct(&y, phase, row, nullptr, nullptr))
+      if (!s.Correct(&y, phase, row, nullptr, &s.current_solver, nullptr))
         throw NumericalError(
             fmt::format("the first periodic orbit ({}) did not converge", start.origin));
       first = s.Analyse(y, reference, &s.current_solver);
@@ -536,7 +556,7 @@ CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base,
       row.nodes = Eigen::MatrixXd::Zero(n, y.orbit.node_count());
       row.parameter = 1.0;
       row.target = y.parameter;
-      if (!s.Correct(&y, phase, row, nullptr, nullptr))
+      if (!s.Correct(&y, phase, row, nullptr, &s.current_solver, nullptr))
         throw NumericalError(
             fmt::format("the given orbit did not converge to a periodic orbit at {} = {} ({})",
                         s.branch.parameter_name, y.parameter, start.origin));
@@ -612,7 +632,7 @@ void CycleContinuation::Step() {
     LinearRow row = s.arclength_row;
     row.target += s.step;
     bool converged = s.Correct(&y, s.phase_row, row, s.chord_valid ? &s.current_solver : nullptr,
-                               &iterations, &contraction);
+                               &s.next_solver, &iterations, &contraction);
     if (converged && s.step > 2 * o.min_step) {
       // A corrected point far off the tangent line (the corrector jumped to
       // another branch near a branch point, or the branch turns sharply
@@ -681,7 +701,7 @@ void CycleContinuation::Step() {
       }
     }
     if (hit && std::abs(hit->y.parameter - bound) < 1e3 * accuracy)
-      hit = s.Analyse(hit->y, s.current.t, &s.scratch_solver);
+      hit = s.Analyse(hit->y, s.current.t, &s.next_solver);
     else
       hit.reset();
     if (!hit) {
@@ -693,7 +713,7 @@ void CycleContinuation::Step() {
       return;
     }
     next = std::move(hit);
-    std::swap(s.next_solver, s.scratch_solver);
+    s.next_solver_spent = false;
     const CycleState delta = Combine(next->y, -1.0, s.current.y);
     step_length = std::sqrt(s.Weighted(delta, delta));
     at_bound = true;
@@ -730,6 +750,15 @@ void CycleContinuation::Step() {
   branch.points.push_back(s.MakePoint(*next, CyclePointType::kRegular, s0 + step_length));
   s.previous_t = s.current.t;
   s.previous_step = at_bound ? 0.0 : step_length;
+  // Location analysed its iterates in next_solver: the next point's
+  // factorization again (the same as before), with the phase row as border
+  // 0 as Analyse leaves it; PrepareStep sets the other. Should it fail, the
+  // chord is invalid and the next step starts with Newton.
+  if (s.next_solver_spent) {
+    s.next_solver_spent = false;
+    if (s.system.FactorJacobian(next->y, &s.next_solver))
+      s.next_solver.SetBorderRow(0, next->phase_row);
+  }
   s.current = std::move(*next);
   std::swap(s.current_solver, s.next_solver);
   s.skip_events_once = false;
@@ -751,10 +780,10 @@ void CycleContinuation::Step() {
     return;
   }
   double amplitude = 0.0, size = 1.0;
-  for (int k = 0; k < s.current.measures.maximum.size(); ++k) {
-    amplitude = std::max(amplitude, s.current.measures.Amplitude(k));
-    size = std::max(
-        {size, std::abs(s.current.measures.maximum[k]), std::abs(s.current.measures.minimum[k])});
+  const OrbitMeasures& measures = branch.points.back().measures;  // of s.current
+  for (int k = 0; k < measures.maximum.size(); ++k) {
+    amplitude = std::max(amplitude, measures.Amplitude(k));
+    size = std::max({size, std::abs(measures.maximum[k]), std::abs(measures.minimum[k])});
   }
   if (amplitude < 1e-7 * size) {
     s.Finish(CycleTermination::kEquilibrium,

@@ -1,0 +1,43 @@
+#include "bifctl/cli/huge_page_heap.hpp"
+
+#include <cstdint>
+#include <cstdlib>
+
+#if defined(__linux__) && defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
+namespace bifctl {
+
+HugePageHeap UseHugePagesForTheHeap() {
+  HugePageHeap result;
+#if defined(__linux__) && defined(__GLIBC__)
+  constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+  // The break to the next 2 MB boundary: malloc takes the gap for another
+  // program's sbrk and starts its next growth there, aligned.
+  const auto current = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  const std::uintptr_t aligned = (current + kHugePage - 1) & ~(kHugePage - 1);
+  if (sbrk(static_cast<std::intptr_t>(aligned - current)) == reinterpret_cast<void*>(-1))
+    return result;
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
+  mallopt(M_TRIM_THRESHOLD, 64 << 20);
+  mallopt(M_TOP_PAD, 8 << 20);
+  // One block larger than what is left of the heap makes malloc grow it
+  // (by the block and the 8 MB pad); volatile, so that the pair is kept.
+  void* volatile block = std::malloc(std::size_t{1} << 20);
+  std::free(block);
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  if (end < aligned + kHugePage) return result;
+  void* start = reinterpret_cast<void*>(aligned);
+  result.advised = madvise(start, end - aligned, MADV_HUGEPAGE) == 0;
+#ifndef MADV_COLLAPSE
+  constexpr int MADV_COLLAPSE = 25;  // Linux 6.1
+#endif
+  result.collapsed = result.advised && madvise(start, kHugePage, MADV_COLLAPSE) == 0;
+#endif
+  return result;
+}
+
+}  // namespace bifctl
