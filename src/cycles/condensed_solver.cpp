@@ -15,7 +15,8 @@ CondensedSolver::CondensedSolver(int dimension, int ntst, int ncol, int extra)
   interior_ = (ncol_ - 1) * n_;
   stride_ = (cols_ + kChunk - 1) / kChunk * kChunk;
   blocks_.assign(static_cast<size_t>(ntst_) * rows_ * stride_, 0.0);
-  lower_.assign(static_cast<size_t>(interior_) * rows_, 0.0);
+  lower_stride_ = (rows_ + kChunk - 1) / kChunk * kChunk;
+  lower_.assign(static_cast<size_t>(ntst_) * interior_ * lower_stride_, 0.0);
   pivots_.assign(static_cast<size_t>(ntst_) * interior_, 0);
   inverse_pivots_.assign(static_cast<size_t>(ntst_) * interior_, 0.0);
   stage2_cols_ = 3 * n_ + e_;
@@ -107,11 +108,12 @@ bool CondensedSolver::Factor() {
     // of each block; whole rows are swapped, as LAPACK getrf does. Row updates
     // run over whole chunks from the chunk holding column k + 1, so they also
     // overwrite a few eliminated positions; the multipliers are therefore
-    // kept aside (lower_, swapped with their rows) and stored in the
-    // eliminated positions at the end.
-    double* L = lower_.data();  // L[k * rows_ + r]
+    // kept apart, by columns (lower_, swapped with their rows), which is
+    // also the order the forward substitution takes them in.
     for (int j = 0; j < ntst_; ++j) {
       double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride];
+      double* L = &lower_[static_cast<size_t>(j) * ni * lower_stride_];  // L[k * stride + r]
+      const int ls = lower_stride_;
       int* piv = &pivots_[static_cast<size_t>(j) * ni];
       double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
       for (int k = 0; k < ni; ++k) {
@@ -128,12 +130,12 @@ bool CondensedSolver::Factor() {
         piv[k] = p;
         if (p != k) {
           std::swap_ranges(B + k * stride, B + (k + 1) * stride, B + p * stride);
-          for (int c = 0; c < k; ++c) std::swap(L[c * rows_ + k], L[c * rows_ + p]);
+          for (int c = 0; c < k; ++c) std::swap(L[c * ls + k], L[c * ls + p]);
         }
         const double* pivot_row = B + k * stride;
         const double inverse = 1.0 / pivot_row[k];
         inv[k] = inverse;
-        double* multipliers = L + k * rows_;
+        double* multipliers = L + k * ls;
         // Two rows per pass over the pivot row (a zero multiplier changes
         // nothing: x - 0 y = x).
         int r = k + 1;
@@ -151,8 +153,6 @@ bool CondensedSolver::Factor() {
           ChunkAxpy<kChunk>(row, pivot_row, l, k + 1, stride);
         }
       }
-      for (int k = 0; k < ni; ++k)
-        for (int r = k + 1; r < rows_; ++r) B[r * stride + k] = L[k * rows_ + r];
     }
     // Stage 2: eliminate x_1 .. x_{N-1} by Householder QR of [F; A_k]. The
     // running relation E x_0 + F x_k + G p = g lives in the top rows of the
@@ -353,23 +353,28 @@ bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
 }
 
 void CondensedSolver::ForwardInterval(int j, double* rhs) const {
-  // L is stored in place below the diagonal of the block's first columns;
-  // after the row interchanges, L y = rhs by rows. The first ni rows form a
-  // chain (each needs the one before), the condensed rows after them only
-  // need y_0 .. y_{ni-1}. Plain scalar loops: a vector load of a value just
-  // stored would stall.
-  const double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride_];
-  const int* piv = &pivots_[static_cast<size_t>(j) * interior_];
-  const int ni = interior_;
+  // After the row interchanges, L y = rhs by columns of L (unit lower
+  // triangular, its columns zero down to the diagonal and padded with
+  // zeros): y_k is final once the columns before it are applied, and its
+  // column updates the rows after it, independently of each other, in whole
+  // chunks of a zero-padded copy (an update from the chunk holding row k
+  // subtracts zeros above it). The same operations in the same order as
+  // by rows, so the same rounding.
+  const int ls = lower_stride_, ni = interior_;
+  const double* L = &lower_[static_cast<size_t>(j) * ni * ls];
+  const int* piv = &pivots_[static_cast<size_t>(j) * ni];
+  SmallBuffer<64> buffer(ls);
+  double* y = buffer.data();
+  std::copy(rhs, rhs + rows_, y);
   for (int k = 0; k < ni; ++k)
-    if (piv[k] != k) std::swap(rhs[k], rhs[piv[k]]);
-  for (int r = 1; r < rows_; ++r) {
-    const double* row = B + r * stride_;
-    const int count = std::min(r, ni);
-    double s = rhs[r];
-    for (int k = 0; k < count; ++k) s -= row[k] * rhs[k];
-    rhs[r] = s;
+    if (piv[k] != k) std::swap(y[k], y[piv[k]]);
+  for (int k = 0; k < ni; ++k) {
+    const double yk = y[k];
+    const double* column = L + k * ls;
+    for (int q = k / kChunk * kChunk; q < ls; q += kChunk)
+      for (int v = 0; v < kChunk; ++v) y[q + v] -= column[q + v] * yk;
   }
+  std::copy(y, y + rows_, rhs);
 }
 
 void CondensedSolver::BackInterval(int j, const double* rhs, const double* x_left,

@@ -146,6 +146,14 @@ struct CycleContinuation::State {
            options.period_weight * a.orbit.period * b.orbit.period + a.parameter * b.parameter;
   }
 
+  // Weighted(p.t, x) through p's tangent row where it has one (one dot
+  // product instead of the Gram matrices of every interval); x on p's mesh.
+  double AlongTangent(const PointData& p, const CycleState& x) const {
+    if (p.tangent_row.size() == 0) return Weighted(p.t, x);
+    return Apply(p.tangent_row, x.orbit.nodes) +
+           options.period_weight * p.t.orbit.period * x.orbit.period + p.t.parameter * x.parameter;
+  }
+
   LinearRow RowAlong(const CycleState& t) const {
     LinearRow row;
     row.nodes = system.InnerProductRow(t.orbit);
@@ -310,7 +318,7 @@ struct CycleContinuation::State {
     if (secant.orbit.mesh.size() != next->t.orbit.mesh.size() ||
         secant.orbit.mesh != next->t.orbit.mesh)
       secant = RemeshState(secant, next->t.orbit.mesh);
-    if (Weighted(secant, next->t) >= 0.8) return;
+    if (AlongTangent(*next, secant) >= 0.8) return;
     const double norm = std::sqrt(Weighted(secant, secant));
     secant.orbit.nodes /= norm;
     secant.orbit.period /= norm;
@@ -624,7 +632,7 @@ void CycleContinuation::Step() {
         s.previous_t = RemeshState(s.previous_t, s.current.t.orbit.mesh);
       // Only while the branch bends gently: where the tangent turns fast
       // (near a branch point) the extrapolation is no better than the line.
-      if (s.Weighted(s.current.t, s.previous_t) > 0.95) {
+      if (s.AlongTangent(s.current, s.previous_t) > 0.95) {
         const double c = 0.5 * s.step * s.step / s.previous_step;
         y = Combine(y, c, Combine(s.current.t, -1.0, s.previous_t));
       }
@@ -633,13 +641,14 @@ void CycleContinuation::Step() {
     row.target += s.step;
     bool converged = s.Correct(&y, s.phase_row, row, s.chord_valid ? &s.current_solver : nullptr,
                                &s.next_solver, &iterations, &contraction);
+    std::optional<CycleState> secant;
     if (converged && s.step > 2 * o.min_step) {
       // A corrected point far off the tangent line (the corrector jumped to
       // another branch near a branch point, or the branch turns sharply
       // within the step) is rejected: a smaller step.
-      const CycleState secant = Combine(y, -1.0, s.current.y);
-      const double length = std::sqrt(s.Weighted(secant, secant));
-      converged = length > 0 && s.Weighted(secant, s.current.t) >= 0.9 * length;
+      secant = Combine(y, -1.0, s.current.y);
+      step_length = std::sqrt(s.Weighted(*secant, *secant));
+      converged = step_length > 0 && s.AlongTangent(s.current, *secant) >= 0.9 * step_length;
     }
     if (converged) {
       if (adapt) {
@@ -650,9 +659,11 @@ void CycleContinuation::Step() {
         next = s.Analyse(y, s.current.t, &s.next_solver);
       }
       if (next) {
-        CycleState secant = Combine(y, -1.0, s.current.y);
-        step_length = std::sqrt(s.Weighted(secant, secant));
-        s.KeepDirection(&*next, std::move(secant), step_length);
+        if (!secant) {
+          secant = Combine(y, -1.0, s.current.y);
+          step_length = std::sqrt(s.Weighted(*secant, *secant));
+        }
+        s.KeepDirection(&*next, std::move(*secant), step_length);
         break;
       }
     }

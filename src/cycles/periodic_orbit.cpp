@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
 #include "bifctl/cycles/collocation.hpp"
+#include "bifctl/linalg/fixed_dimension.hpp"
+#include "bifctl/linalg/small_buffer.hpp"
 #include "bifctl/model/errors.hpp"
 
 namespace bifctl {
@@ -90,100 +94,116 @@ double RefineExtreme(const double* a, int m, double z0, double sign) {
 
 }  // namespace
 
+// The tables MeasureOrbit needs for one degree m, built once per thread:
+// the values at 2m + 1 equally spaced samples of an interval and at its
+// m + 1 Gauss points from the m + 1 node values (rows: the weights), the
+// Gauss weights, and the monomial coefficients from the node values.
+struct MeasureTables {
+  Eigen::MatrixXd samples, gauss, monomial;
+  Eigen::VectorXd gauss_weights;
+  explicit MeasureTables(int m) : samples(2 * m + 1, m + 1), gauss(m + 1, m + 1) {
+    for (int q = 0; q <= 2 * m; ++q) {
+      Eigen::VectorXd l(m + 1);
+      LagrangeWeights(m, static_cast<double>(q) / (2 * m), l.data());
+      samples.row(q) = l.transpose();
+    }
+    Eigen::VectorXd points;
+    GaussLegendre(m + 1, &points, &gauss_weights);
+    for (int q = 0; q <= m; ++q) {
+      Eigen::VectorXd l(m + 1);
+      LagrangeWeights(m, points[q], l.data());
+      gauss.row(q) = l.transpose();
+    }
+    monomial = MonomialFromNodes(m);
+  }
+};
+
 OrbitMeasures MeasureOrbit(const PeriodicOrbit& orbit) {
   const int n = orbit.dimension(), N = orbit.ntst(), m = orbit.ncol;
   OrbitMeasures out;
   out.minimum.resize(n);
   out.maximum.resize(n);
-  thread_local std::array<Eigen::MatrixXd, 16> monomial;  // per degree, when first needed
-  if (m < 16 && monomial[m].size() == 0) monomial[m] = MonomialFromNodes(m);
-  const Eigen::MatrixXd computed = m < 16 ? Eigen::MatrixXd() : MonomialFromNodes(m);
-  const Eigen::MatrixXd& to_monomial = m < 16 ? monomial[m] : computed;
-  // Monomial coefficients of every interval and state: (m + 1) x (n N),
-  // column j n + k: a_p = sum_i M(p, i) u_k(node i of interval j).
-  Eigen::MatrixXd coefficients = Eigen::MatrixXd::Zero(m + 1, n * N);
-  for (int j = 0; j < N; ++j) {
-    const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * n;
-    for (int k = 0; k < n; ++k) {
-      double* a = coefficients.col(j * n + k).data();
-      for (int i = 0; i <= m; ++i) {
-        const double v = nodes[i * n + k];
-        const double* column = to_monomial.col(i).data();
-        for (int p = 0; p <= m; ++p) a[p] += column[p] * v;
-      }
-    }
-  }
+  thread_local std::array<std::unique_ptr<MeasureTables>, 16> cache;
+  std::unique_ptr<MeasureTables> uncached;
+  std::unique_ptr<MeasureTables>& slot = m < 16 ? cache[m] : uncached;
+  if (!slot) slot = std::make_unique<MeasureTables>(m);
+  const MeasureTables& tables = *slot;
+  // Samples of every state at once (a node's n values are contiguous, so
+  // the loop over states vectorizes): the largest and smallest sample of
+  // each state, and where, in the order interval, sample.
   const int samples = 2 * m;
-  for (int k = 0; k < n; ++k) {
-    double best_max = -std::numeric_limits<double>::infinity();
-    double best_min = std::numeric_limits<double>::infinity();
-    int max_j = 0, min_j = 0;
-    double max_z = 0.0, min_z = 0.0;
-    for (int j = 0; j < N; ++j) {
-      const double* a = coefficients.col(j * n + k).data();
-      for (int q = 0; q <= samples; ++q) {
-        const double z = static_cast<double>(q) / samples;
-        double v = a[m];
-        for (int i = m - 1; i >= 0; --i) v = v * z + a[i];
-        if (v > best_max) {
-          best_max = v;
-          max_j = j;
-          max_z = z;
-        }
-        if (v < best_min) {
-          best_min = v;
-          min_j = j;
-          min_z = z;
-        }
-      }
-    }
-    // Refine from the best sample, in the neighbouring interval too when
-    // the sample is a mesh point.
-    auto refine = [&](int j, double z, double best, double sign) {
-      double refined =
-          std::max(sign * best, RefineExtreme(coefficients.col(j * n + k).data(), m, z, sign));
-      if (z == 0.0) {
-        const int prev = (j + N - 1) % N;
-        refined =
-            std::max(refined, RefineExtreme(coefficients.col(prev * n + k).data(), m, 1.0, sign));
-      } else if (z == 1.0) {
-        const int next = (j + 1) % N;
-        refined =
-            std::max(refined, RefineExtreme(coefficients.col(next * n + k).data(), m, 0.0, sign));
-      }
-      return sign * refined;
-    };
-    out.maximum[k] = refine(max_j, max_z, best_max, +1.0);
-    out.minimum[k] = refine(min_j, min_z, best_min, -1.0);
-  }
-  // Exact quadrature of |u|^2 (degree 2 NCOL) with NCOL + 1 Gauss points.
-  // The rule of each size is computed once per thread, when first needed.
-  thread_local std::array<std::pair<Eigen::VectorXd, Eigen::VectorXd>, 16> rules;
-  Eigen::VectorXd points, weights;
-  if (m + 1 < 16) {
-    auto& rule = rules[m + 1];
-    if (rule.first.size() == 0) GaussLegendre(m + 1, &rule.first, &rule.second);
-    points = rule.first;
-    weights = rule.second;
-  } else {
-    GaussLegendre(m + 1, &points, &weights);
-  }
+  std::vector<double> best_max(n, -std::numeric_limits<double>::infinity()),
+      best_min(n, std::numeric_limits<double>::infinity());
+  std::vector<int> max_j(n, 0), min_j(n, 0), max_q(n, 0), min_q(n, 0);
   double sum = 0.0;
-  for (int j = 0; j < N; ++j) {
-    const double h = orbit.mesh[j + 1] - orbit.mesh[j];
-    for (int q = 0; q <= m; ++q) {
-      const double z = points[q];
-      double square = 0.0;
-      for (int k = 0; k < n; ++k) {
-        const double* a = coefficients.col(j * n + k).data();
-        double v = a[m];
-        for (int i = m - 1; i >= 0; --i) v = v * z + a[i];
-        square += v * v;
+  WithDimension(n, [&]<int D>() {
+    const int nn = D > 0 ? D : n;
+    SmallBuffer<kMaxFixedDimension> buffer(nn);
+    double* value = buffer.data();
+    // value = sum_i weights[i * step] node_i.
+    auto combine = [&](const double* nodes, const double* weights, int step) {
+      for (int k = 0; k < nn; ++k) value[k] = 0.0;
+      for (int i = 0; i <= m; ++i) {
+        const double weight = weights[i * step];
+        for (int k = 0; k < nn; ++k) value[k] += weight * nodes[i * nn + k];
       }
-      sum += h * weights[q] * square;
+    };
+    for (int j = 0; j < N; ++j) {
+      const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * nn;
+      for (int q = 0; q <= samples; ++q) {
+        combine(nodes, tables.samples.data() + q, samples + 1);  // row q
+        for (int k = 0; k < nn; ++k) {
+          if (value[k] > best_max[k]) {
+            best_max[k] = value[k];
+            max_j[k] = j;
+            max_q[k] = q;
+          }
+          if (value[k] < best_min[k]) {
+            best_min[k] = value[k];
+            min_j[k] = j;
+            min_q[k] = q;
+          }
+        }
+      }
+      // Exact quadrature of |u|^2 (degree 2 NCOL) with NCOL + 1 Gauss points.
+      const double h = orbit.mesh[j + 1] - orbit.mesh[j];
+      for (int q = 0; q <= m; ++q) {
+        combine(nodes, tables.gauss.data() + q, m + 1);
+        double square = 0.0;
+        for (int k = 0; k < nn; ++k) square += value[k] * value[k];
+        sum += h * tables.gauss_weights[q] * square;
+      }
     }
-  }
+  });
   out.l2_norm = std::sqrt(sum);
+  // Refine from the best sample, in the neighbouring interval too when the
+  // sample is a mesh point, on the interval's polynomial in monomial form.
+  std::vector<double> a(m + 1);
+  auto coefficients = [&](int j, int k) {
+    const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * n;
+    for (int p = 0; p <= m; ++p) {
+      double c = 0.0;
+      for (int i = 0; i <= m; ++i) c += tables.monomial(p, i) * nodes[i * n + k];
+      a[p] = c;
+    }
+    return a.data();
+  };
+  auto refine = [&](int k, int j, int q, double best, double sign) {
+    const double z = static_cast<double>(q) / samples;
+    double refined = std::max(sign * best, RefineExtreme(coefficients(j, k), m, z, sign));
+    if (q == 0) {
+      const int prev = (j + N - 1) % N;
+      refined = std::max(refined, RefineExtreme(coefficients(prev, k), m, 1.0, sign));
+    } else if (q == samples) {
+      const int next = (j + 1) % N;
+      refined = std::max(refined, RefineExtreme(coefficients(next, k), m, 0.0, sign));
+    }
+    return sign * refined;
+  };
+  for (int k = 0; k < n; ++k) {
+    out.maximum[k] = refine(k, max_j[k], max_q[k], best_max[k], +1.0);
+    out.minimum[k] = refine(k, min_j[k], min_q[k], best_min[k], -1.0);
+  }
   return out;
 }
 

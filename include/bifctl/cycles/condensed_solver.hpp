@@ -101,8 +101,10 @@ class CondensedSolver {
   // Row updates work on chunks of this many columns (a 256-bit register).
   static constexpr int kChunk = 4;
   int rows_ = 0, cols_ = 0, stride_ = 0, interior_ = 0;
-  std::vector<double> blocks_;          // ntst blocks of rows_ x stride_, row-major
-  std::vector<double> lower_;           // one interval's multipliers during Factor()
+  std::vector<double> blocks_;  // ntst blocks of rows_ x stride_, row-major
+  // ntst x (ni x lower_stride_): L by columns, rows_ padded to whole chunks.
+  int lower_stride_ = 0;
+  std::vector<double> lower_;
   std::vector<int> pivots_;             // ntst x interior_
   std::vector<double> inverse_pivots_;  // ntst x interior_: 1 / U(k, k)
   // Stage 2, step k = 1..ntst-1: a 2n x (n + 2n + e) row-major workspace
