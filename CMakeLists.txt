@@ -135,6 +135,23 @@ target_compile_definitions(bifctl_lib PUBLIC
 add_executable(bifctl src/cli/main.cpp)
 target_link_libraries(bifctl PRIVATE bifctl_lib CLI11::CLI11)
 target_link_options(bifctl PRIVATE -Wl,--gc-sections)
+# The functions a periodic-orbit run and the main job execute first in the
+# executable, in one stretch (scripts/hot_functions.txt, written by
+# scripts/hot_functions.sh), instead of spread over its 8 MB: fewer pages of
+# code to fault in (95 against 112 faults on the HP115 orbit benchmark, about
+# 1 ms). Needs lld (Debian package lld); without it the linker's own order.
+option(BIFCTL_ORDER_FUNCTIONS "Link bifctl with its hot functions first (lld)" ON)
+set(BIFCTL_HOT_FUNCTIONS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/hot_functions.txt)
+if(BIFCTL_ORDER_FUNCTIONS AND EXISTS ${BIFCTL_HOT_FUNCTIONS})
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld BIFCTL_HAS_LLD)
+  if(BIFCTL_HAS_LLD)
+    target_link_options(bifctl PRIVATE -fuse-ld=lld
+                        -Wl,--symbol-ordering-file=${BIFCTL_HOT_FUNCTIONS}
+                        -Wl,--no-warn-symbol-ordering)
+    set_target_properties(bifctl PROPERTIES LINK_DEPENDS ${BIFCTL_HOT_FUNCTIONS})
+  endif()
+endif()
 # A static executable starts in about half the time of one that loads
 # libstdc++ at run time (1.4 against 2.9 ms for hello world here), which is
 # a fifth of a short run.

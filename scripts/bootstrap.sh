@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 mode="${1:-main}"
-packages=(g++ make cmake pkg-config libeigen3-dev libtomlplusplus-dev libcli11-dev
+packages=(g++ make cmake pkg-config lld libeigen3-dev libtomlplusplus-dev libcli11-dev
           nlohmann-json3-dev libfmt-dev libgtest-dev libbenchmark-dev libboost1.81-dev)
 
 sudo_if_needed() {

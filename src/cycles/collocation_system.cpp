@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bifctl/linalg/all_finite.hpp"
 #include "bifctl/linalg/fixed_dimension.hpp"
 #include "bifctl/linalg/small_buffer.hpp"
 
@@ -78,7 +79,7 @@ bool CollocationSystem::Residual(const CycleState& y, Eigen::MatrixXd* collocati
       }
     }
     *periodicity = o.nodes.col(N * m) - o.nodes.col(0);
-    return collocation->allFinite();
+    return AllFinite(*collocation);
   });
 }
 

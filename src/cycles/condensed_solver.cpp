@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bifctl/linalg/all_finite.hpp"
 #include "bifctl/linalg/fixed_dimension.hpp"
 #include "bifctl/linalg/small_buffer.hpp"
 
@@ -247,7 +248,7 @@ bool CondensedSolver::Factor() {
       }
       for (int q = 0; q < e_; ++q) g_final_(r, q) = running[r * rc + 2 * n + q];
     }
-    factored_ = e_final_.allFinite() && f_final_.allFinite() && g_final_.allFinite();
+    factored_ = AllFinite(e_final_) && AllFinite(f_final_) && AllFinite(g_final_);
     return factored_;
   });
 }
@@ -491,7 +492,7 @@ bool CondensedSolver::Solve(const Eigen::MatrixXd& rhs_collocation,
       BackInterval(j, rhs.col(j).data(), nodes->col(j * m).data(), nodes->col((j + 1) * m).data(),
                    extra->data(), nodes->col(j * m + 1).data());
     }
-    return nodes->allFinite() && extra->allFinite();
+    return AllFinite(*nodes) && AllFinite(*extra);
   });
 }
 
