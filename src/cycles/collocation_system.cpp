@@ -105,7 +105,9 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
     const int extra = solver->ExtraColumn();
     int offset[CollocationScheme::kMaxColumns + 1];
     for (int i = 0; i <= m; ++i) offset[i] = solver->BlockColumn(i);
-    bool finite = true;
+    // The sum of every f and Jacobian entry: not finite if one of them is
+    // not (one check at the end instead of a branch per entry).
+    double sum = 0.0;
     for (int j = 0; j < N; ++j) {
       const double h = o.mesh[j + 1] - o.mesh[j];
       const double* nodes = o.nodes.data() + static_cast<size_t>(j) * m * n;
@@ -122,11 +124,11 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
         for (int q = 0; q < n; ++q)
           for (int p = 0; p <= n; ++p) {
             Jt[q * (n + 1) + p] = J[p * n + q];
-            finite = finite && std::isfinite(J[p * n + q]);
+            sum += J[p * n + q];
           }
         for (int i = 0; i <= m; ++i) hl[i] = h * T * l[i];
         for (int q = 0; q < n; ++q) {
-          finite = finite && std::isfinite(f[q]);
+          sum += f[q];
           double* row = block.data() + static_cast<size_t>(k * n + q) * stride;
           const double* jq = Jt + q * (n + 1);
           for (int i = 0; i <= m; ++i) {
@@ -140,7 +142,7 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
         }
       }
     }
-    if (!finite) return false;
+    if (!std::isfinite(sum)) return false;
     return solver->Factor();
   });
 }

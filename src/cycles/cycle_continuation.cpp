@@ -420,6 +420,9 @@ struct CycleContinuation::State {
     int side = 0;
     std::optional<PointData> best;
     double best_sigma = 0.0;
+    // The previous iterate, for the secant estimate of the distance to the
+    // root.
+    double previous_c = 0.0, previous_f = 0.0;
     const Need need = NeedOf(e.type);
     // Whether next_solver is factored at best (PointAt analyses there), so
     // that the located point needs only its tangent.
@@ -447,6 +450,14 @@ struct CycleContinuation::State {
       best_sigma = c;
       solver_at_best = need == Need::kMultipliers;
       if (fc == 0.0) break;
+      // Located when the secant through the last two iterates puts the root
+      // within the tolerance of this one (the next iterate would move less).
+      if (it > 0 && c != previous_c) {
+        const double slope = (fc - previous_f) / (c - previous_c);
+        if (slope != 0.0 && std::abs(fc / slope) < tolerance) break;
+      }
+      previous_c = c;
+      previous_f = fc;
       if (e.type == CyclePointType::kUserValue &&
           std::abs(fc) < 1e-14 * std::max(1.0, std::abs(e.value)))
         break;
