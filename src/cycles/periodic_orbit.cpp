@@ -215,17 +215,28 @@ PeriodicOrbit Remesh(const PeriodicOrbit& orbit, const Eigen::VectorXd& mesh, in
   const int N = static_cast<int>(mesh.size()) - 1;
   const int n = orbit.dimension(), m = orbit.ncol;
   out.nodes.resize(n, N * out.ncol + 1);
-  std::vector<double> weights(m + 1);
-  for (int c = 0; c < out.nodes.cols() - 1; ++c) {
-    double z = 0.0;
-    const int j = orbit.Locate(out.NodeTime(c), &z);
-    LagrangeWeights(m, z, weights.data());
-    const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * n;
-    double* x = out.nodes.col(c).data();
-    for (int q = 0; q < n; ++q) x[q] = weights[0] * nodes[q];
-    for (int i = 1; i <= m; ++i)
-      for (int q = 0; q < n; ++q) x[q] += weights[i] * nodes[i * n + q];
-  }
+  WithDimension(n, [&]<int D>() {
+    const int nn = D > 0 ? D : n;
+    std::vector<double> weights(m + 1);
+    // The new node times increase, so the old interval holding each one is
+    // found walking forward (as Locate would: the last j with mesh[j] <= s).
+    const Eigen::VectorXd& old_mesh = orbit.mesh;
+    const int old_intervals = orbit.ntst();
+    int j = 0;
+    for (int c = 0; c < out.nodes.cols() - 1; ++c) {
+      double s = out.NodeTime(c);
+      s -= std::floor(s);
+      if (s < old_mesh[j]) j = 0;
+      while (j + 1 < old_intervals && old_mesh[j + 1] <= s) ++j;
+      const double z = (s - old_mesh[j]) / (old_mesh[j + 1] - old_mesh[j]);
+      LagrangeWeights(m, z, weights.data());
+      const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * nn;
+      double* x = out.nodes.col(c).data();
+      for (int q = 0; q < nn; ++q) x[q] = weights[0] * nodes[q];
+      for (int i = 1; i <= m; ++i)
+        for (int q = 0; q < nn; ++q) x[q] += weights[i] * nodes[i * nn + q];
+    }
+  });
   out.nodes.col(out.nodes.cols() - 1) = out.nodes.col(0);
   return out;
 }
