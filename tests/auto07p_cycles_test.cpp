@@ -193,7 +193,10 @@ class Auto07pCyclesTest : public ::testing::Test {
     o.ntst = ntst;
     o.parameter_min = std::min(from, to);
     o.parameter_max = std::max(from, to);
-    o.newton_tolerance = 1e-11;
+    // Tight, but above the rounding floor of the nearly singular systems
+    // next to HP115's second branch point: at 1e-11 whether the corrector
+    // gets across depends on the order of the sums in the solver.
+    o.newton_tolerance = 1e-10;
     o.max_step = 0.05;
     o.user_values = std::move(uz);
     return o;

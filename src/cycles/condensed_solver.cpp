@@ -387,20 +387,22 @@ void CondensedSolver::BackInterval(int j, const double* rhs, const double* x_lef
   // First the known part, rhs_k - sum over the columns of x_left, x_right
   // and the extras, for every row at once (independent dot products over
   // whole chunks: the unknowns, zero-padded, in the block's column order,
-  // the interior ones zero); then the triangular solve.
-  SmallBuffer<2 * 256> buffer(stride_ + ni);
+  // the interior ones zero); then the triangular solve, also by chunk dot
+  // products (partial sums, not one chain of dependent subtractions) with
+  // the interior unknowns found so far, zero where not yet found, so that
+  // the spent entries left of U's diagonal in a chunk count nothing.
+  const int chunked = (ni + kChunk - 1) / kChunk * kChunk;  // <= stride_
+  SmallBuffer<3 * 256> buffer(stride_ + ni + chunked);
   double* w = buffer.data();
   double* c = w + stride_;
+  double* x = c + ni;
   std::copy(x_left, x_left + n, w + ni);
   std::copy(x_right, x_right + n, w + ni + n);
   std::copy(extra, extra + e_, w + ni + 2 * n);
   for (int k = 0; k < ni; ++k) c[k] = rhs[k] - ChunkDot<kChunk>(B + k * stride_, w, ni, stride_);
-  for (int k = ni - 1; k >= 0; --k) {
-    const double* row = B + k * stride_;
-    double s = c[k];
-    for (int q = k + 1; q < ni; ++q) s -= row[q] * interior[q];
-    interior[k] = s * inv[k];
-  }
+  for (int k = ni - 1; k >= 0; --k)
+    x[k] = (c[k] - ChunkDot<kChunk>(B + k * stride_, x, k + 1, chunked)) * inv[k];
+  std::copy(x, x + ni, interior);
 }
 
 void CondensedSolver::BackMeshPoint(int k, const double* t, const double* x0, const double* x_next,
