@@ -237,11 +237,12 @@ struct CycleContinuation::State {
 
   // The unit tangent at y (solver factored at y), oriented by `reference`,
   // with the phase row of y and the row <t, .>; leaves the solver with the
-  // phase row as border 0.
+  // phase row as border 0. `reference_row` is RowAlong(reference) when the
+  // caller has it (the current tangent's: the step's arclength row).
   bool Tangent(const CycleState& y, const CycleState& reference, CondensedSolver* solver,
-               PointData* d) const {
+               PointData* d, const LinearRow* reference_row = nullptr) const {
     d->phase_row = system.PhaseRow(y.orbit);
-    const LinearRow along = RowAlong(reference);
+    const LinearRow along = reference_row ? *reference_row : RowAlong(reference);
     solver->SetBorderRow(0, d->phase_row);
     solver->SetBorderRow(1, along.nodes);
     Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(2, 2);
@@ -282,7 +283,8 @@ struct CycleContinuation::State {
   // location.)
   std::optional<PointData> Analyse(const CycleState& y, const CycleState& reference,
                                    CondensedSolver* solver, bool with_tangent = true,
-                                   const PeriodicOrbit* recorded = nullptr) const {
+                                   const PeriodicOrbit* recorded = nullptr,
+                                   const LinearRow* reference_row = nullptr) const {
     PointData d;
     d.y = y;
     d.recorded_orbit = recorded ? *recorded : y.orbit;
@@ -301,7 +303,7 @@ struct CycleContinuation::State {
       d.t = reference;
       return d;
     }
-    if (!Tangent(y, reference, solver, &d)) return std::nullopt;
+    if (!Tangent(y, reference, solver, &d, reference_row)) return std::nullopt;
     return d;
   }
 
@@ -394,7 +396,7 @@ struct CycleContinuation::State {
       d.recorded_orbit = y.orbit;
       return d;
     }
-    return Analyse(y, current.t, &next_solver, need == Need::kTangent);
+    return Analyse(y, current.t, &next_solver, need == Need::kTangent, nullptr, &arclength_row);
   }
 
   double Psi(const Event& e, const PointData& d) const {
@@ -478,13 +480,13 @@ struct CycleContinuation::State {
     // The located point in full; exactly at a branch point the tangent is
     // not defined, and the current one stands in.
     if (solver_at_best) {
-      if (!Tangent(best->y, current.t, &next_solver, &*best)) {
+      if (!Tangent(best->y, current.t, &next_solver, &*best, &arclength_row)) {
         best->t = current.t;
         best->phase_row.resize(0, 0);
         best->tangent_row.resize(0, 0);
       }
     } else if (need != Need::kTangent) {
-      auto full = Analyse(best->y, current.t, &next_solver);
+      auto full = Analyse(best->y, current.t, &next_solver, true, nullptr, &arclength_row);
       if (!full) full = Analyse(best->y, current.t, &next_solver, false);
       if (!full) return std::nullopt;
       best = std::move(full);
@@ -667,7 +669,7 @@ void CycleContinuation::Step() {
         next = s.Analyse(RemeshState(y, mesh), RemeshState(s.current.t, mesh), &s.next_solver, true,
                          &y.orbit);
       } else {
-        next = s.Analyse(y, s.current.t, &s.next_solver);
+        next = s.Analyse(y, s.current.t, &s.next_solver, true, nullptr, &s.arclength_row);
       }
       if (next) {
         if (!secant) {
@@ -723,7 +725,7 @@ void CycleContinuation::Step() {
       }
     }
     if (hit && std::abs(hit->y.parameter - bound) < 1e3 * accuracy)
-      hit = s.Analyse(hit->y, s.current.t, &s.next_solver);
+      hit = s.Analyse(hit->y, s.current.t, &s.next_solver, true, nullptr, &s.arclength_row);
     else
       hit.reset();
     if (!hit) {
