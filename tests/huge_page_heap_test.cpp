@@ -43,7 +43,11 @@ long HugePagesAround(const void* address) {
 
 TEST(HugePageHeap, LargeBlocksComeFromTheHeapInHugePages) {
 #if defined(__linux__) && defined(__GLIBC__)
-  const HugePageHeap heap = UseHugePagesForTheHeap();
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "a sanitizer's allocator does not grow the heap with sbrk";
+#endif
+  const HugePageHeapStatus heap = UseHugePagesForTheHeap();
+  ASSERT_TRUE(heap.grown);
   // 4 MB: without the set-up, malloc would map it separately, far above
   // the program break; now it lies in the heap, below it.
   std::vector<double> block(std::size_t{1} << 19, 0.0);

@@ -11,16 +11,16 @@
 
 namespace bifctl {
 
-HugePageHeap UseHugePagesForTheHeap() {
-  HugePageHeap result;
+HugePageHeapStatus UseHugePagesForTheHeap() {
+  HugePageHeapStatus status;
 #if defined(__linux__) && defined(__GLIBC__)
   constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
-  // The break to the next 2 MB boundary: malloc takes the gap for another
-  // program's sbrk and starts its next growth there, aligned.
+  // The break to the next 2 MB boundary: malloc takes the gap for a foreign
+  // sbrk (one not its own) and starts its next growth there, aligned.
   const auto current = reinterpret_cast<std::uintptr_t>(sbrk(0));
   const std::uintptr_t aligned = (current + kHugePage - 1) & ~(kHugePage - 1);
   if (sbrk(static_cast<std::intptr_t>(aligned - current)) == reinterpret_cast<void*>(-1))
-    return result;
+    return status;
   mallopt(M_MMAP_THRESHOLD, 16 << 20);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
   mallopt(M_TOP_PAD, 8 << 20);
@@ -29,15 +29,24 @@ HugePageHeap UseHugePagesForTheHeap() {
   void* volatile block = std::malloc(std::size_t{1} << 20);
   std::free(block);
   const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  if (end < aligned + kHugePage) return result;
+  status.grown = end >= aligned + kHugePage;
+  if (!status.grown) {
+    // malloc did not grow the heap there (another allocator, or the break
+    // is taken): glibc's default values back (128 KB each; the mmap
+    // threshold then no longer adapts to the blocks freed).
+    mallopt(M_MMAP_THRESHOLD, 128 << 10);
+    mallopt(M_TRIM_THRESHOLD, 128 << 10);
+    mallopt(M_TOP_PAD, 128 << 10);
+    return status;
+  }
   void* start = reinterpret_cast<void*>(aligned);
-  result.advised = madvise(start, end - aligned, MADV_HUGEPAGE) == 0;
+  status.advised = madvise(start, end - aligned, MADV_HUGEPAGE) == 0;
 #ifndef MADV_COLLAPSE
   constexpr int MADV_COLLAPSE = 25;  // Linux 6.1
 #endif
-  result.collapsed = result.advised && madvise(start, kHugePage, MADV_COLLAPSE) == 0;
+  status.collapsed = status.advised && madvise(start, kHugePage, MADV_COLLAPSE) == 0;
 #endif
-  return result;
+  return status;
 }
 
 }  // namespace bifctl

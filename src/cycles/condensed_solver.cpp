@@ -113,7 +113,7 @@ bool CondensedSolver::Factor() {
     // also the order the forward substitution takes them in.
     for (int j = 0; j < ntst_; ++j) {
       double* B = &blocks_[static_cast<size_t>(j) * rows_ * stride];
-      double* L = &lower_[static_cast<size_t>(j) * ni * lower_stride_];  // L[k * stride + r]
+      double* L = &lower_[static_cast<size_t>(j) * ni * lower_stride_];  // L[k * ls + r]
       const int ls = lower_stride_;
       int* piv = &pivots_[static_cast<size_t>(j) * ni];
       double* inv = &inverse_pivots_[static_cast<size_t>(j) * ni];
@@ -364,7 +364,7 @@ void CondensedSolver::ForwardInterval(int j, double* rhs) const {
   const int ls = lower_stride_, ni = interior_;
   const double* L = &lower_[static_cast<size_t>(j) * ni * ls];
   const int* piv = &pivots_[static_cast<size_t>(j) * ni];
-  SmallBuffer<64> buffer(ls);
+  SmallBuffer<256> buffer(ls);
   double* y = buffer.data();
   std::copy(rhs, rhs + rows_, y);
   for (int k = 0; k < ni; ++k)

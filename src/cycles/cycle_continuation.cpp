@@ -176,7 +176,7 @@ struct CycleContinuation::State {
 
   // Newton-chord on collocation, periodicity, phase and `row`. `chord` is a
   // factorization with these rows (or null: start with Newton). The matrix
-  // is refactored (in `workspace`, which may be the chord) when the
+  // is refactored (in `workspace`, another solver than the chord) when the
   // iteration contracts too slowly.
   bool Correct(CycleState* y, const Eigen::MatrixXd& phase, const LinearRow& row,
                const CondensedSolver* chord, CondensedSolver* workspace, int* iterations,
@@ -453,10 +453,14 @@ struct CycleContinuation::State {
       solver_at_best = need == Need::kMultipliers;
       if (fc == 0.0) break;
       // Located when the secant through the last two iterates puts the root
-      // within the tolerance of this one (the next iterate would move less).
+      // within the tolerance of this one, inside the bracket (the next
+      // iterate would move less).
       if (it > 0 && c != previous_c) {
         const double slope = (fc - previous_f) / (c - previous_c);
-        if (slope != 0.0 && std::abs(fc / slope) < tolerance) break;
+        const double root = slope != 0.0 ? c - fc / slope : c;
+        if (slope != 0.0 && std::abs(fc / slope) < tolerance && root >= std::min(a, b) &&
+            root <= std::max(a, b))
+          break;
       }
       previous_c = c;
       previous_f = fc;

@@ -94,6 +94,8 @@ double RefineExtreme(const double* a, int m, double z0, double sign) {
 
 }  // namespace
 
+namespace {
+
 // The tables MeasureOrbit needs for one degree m, built once per thread:
 // the values at 2m + 1 equally spaced samples of an interval and at its
 // m + 1 Gauss points from the m + 1 node values (rows: the weights), the
@@ -117,6 +119,8 @@ struct MeasureTables {
     monomial = MonomialFromNodes(m);
   }
 };
+
+}  // namespace
 
 OrbitMeasures MeasureOrbit(const PeriodicOrbit& orbit) {
   const int n = orbit.dimension(), N = orbit.ntst(), m = orbit.ncol;
