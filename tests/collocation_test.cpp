@@ -86,6 +86,20 @@ TEST(PeriodicOrbit, MeasuresTheExtremesBetweenNodesAndTheL2Norm) {
   EXPECT_NEAR(fine.l2_norm, 2.0, 1e-8);
 }
 
+TEST(PeriodicOrbit, LocateFromAHintFindsTheSameInterval) {
+  PeriodicOrbit o = Circle(30, 5);
+  for (int k = 0; k <= 30; ++k) o.mesh[k] = std::pow(k / 30.0, 1.3);
+  for (double s : {0.0, 0.004, 0.37, 0.5, 0.999, 1.0, 1.25}) {
+    double z = 0.0;
+    const int j = o.Locate(s, &z);
+    for (int from : {-3, 0, 1, j - 1, j, j + 1, 29, 40}) {
+      double zh = -1.0;
+      EXPECT_EQ(o.Locate(s, &zh, from), j) << s << " from " << from;
+      EXPECT_EQ(zh, z) << s << " from " << from;
+    }
+  }
+}
+
 TEST(PeriodicOrbit, RemeshAndDoubleKeepTheFunction) {
   const PeriodicOrbit o = Circle(30, 5);
   Eigen::VectorXd mesh(31);

@@ -39,13 +39,19 @@ std::vector<const CyclePoint*> Points(const CycleBranch& b, CyclePointType type)
   return out;
 }
 
+// The quintic Hopf model's orbit branch from mu = -0.6 to mu_max.
+CycleOptions QuinticOptions(int ntst, double mu_max) {
+  CycleOptions o;
+  o.ntst = ntst;
+  o.parameter_min = -0.6;
+  o.parameter_max = mu_max;
+  o.max_step = 0.1;
+  return o;
+}
+
 TEST(CycleContinuation, QuinticHopfNormalFormMatchesTheClosedForm) {
   ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
-  CycleOptions o;
-  o.ntst = 30;
-  o.parameter_min = -0.6;
-  o.parameter_max = 0.6;
-  o.max_step = 0.1;
+  CycleOptions o = QuinticOptions(30, 0.6);
   o.newton_tolerance = 1e-11;
   o.user_values = {-0.2, -0.1, 0.5};
   const CycleBranch b = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
@@ -87,11 +93,7 @@ TEST(CycleContinuation, QuinticHopfNormalFormMatchesTheClosedForm) {
 
 TEST(CycleContinuation, WithoutKeepingOrbitsOnlySpecialPointsAndTheLastHaveThem) {
   ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
-  CycleOptions o;
-  o.ntst = 20;
-  o.parameter_min = -0.6;
-  o.parameter_max = 0.3;
-  o.max_step = 0.1;
+  CycleOptions o = QuinticOptions(20, 0.3);
   o.user_values = {-0.1};
   const CycleBranch kept = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
   o.keep_orbits = false;

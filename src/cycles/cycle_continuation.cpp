@@ -455,11 +455,10 @@ struct CycleContinuation::State {
       // Located when the secant through the last two iterates puts the root
       // within the tolerance of this one, inside the bracket (the next
       // iterate would move less).
-      if (it > 0 && c != previous_c) {
-        const double slope = (fc - previous_f) / (c - previous_c);
-        const double root = slope != 0.0 ? c - fc / slope : c;
-        if (slope != 0.0 && std::abs(fc / slope) < tolerance && root >= std::min(a, b) &&
-            root <= std::max(a, b))
+      const double slope = it > 0 && c != previous_c ? (fc - previous_f) / (c - previous_c) : 0.0;
+      if (slope != 0.0) {
+        const double root = c - fc / slope;
+        if (std::abs(c - root) < tolerance && root >= std::min(a, b) && root <= std::max(a, b))
           break;
       }
       previous_c = c;
@@ -658,14 +657,16 @@ void CycleContinuation::Step() {
     row.target += s.step;
     bool converged = s.Correct(&y, s.phase_row, row, s.chord_valid ? &s.current_solver : nullptr,
                                &s.next_solver, &iterations, &contraction);
-    std::optional<CycleState> secant;
+    CycleState secant;
+    if (converged) {
+      secant = Combine(y, -1.0, s.current.y);
+      step_length = std::sqrt(s.Weighted(secant, secant));
+    }
     if (converged && s.step > 2 * o.min_step) {
       // A corrected point far off the tangent line (the corrector jumped to
       // another branch near a branch point, or the branch turns sharply
       // within the step) is rejected: a smaller step.
-      secant = Combine(y, -1.0, s.current.y);
-      step_length = std::sqrt(s.Weighted(*secant, *secant));
-      converged = step_length > 0 && s.AlongTangent(s.current, *secant) >= 0.9 * step_length;
+      converged = step_length > 0 && s.AlongTangent(s.current, secant) >= 0.9 * step_length;
     }
     if (converged) {
       if (adapt) {
@@ -676,11 +677,7 @@ void CycleContinuation::Step() {
         next = s.Analyse(y, s.current.t, &s.next_solver, true, nullptr, &s.arclength_row);
       }
       if (next) {
-        if (!secant) {
-          secant = Combine(y, -1.0, s.current.y);
-          step_length = std::sqrt(s.Weighted(*secant, *secant));
-        }
-        s.KeepDirection(&*next, std::move(*secant), step_length);
+        s.KeepDirection(&*next, std::move(secant), step_length);
         break;
       }
     }

@@ -23,11 +23,15 @@ double PeriodicOrbit::NodeTime(int column) const {
   return mesh[j] + (static_cast<double>(i) / ncol) * (mesh[j + 1] - mesh[j]);
 }
 
-int PeriodicOrbit::Locate(double s, double* z) const {
+int PeriodicOrbit::Locate(double s, double* z, int from) const {
   s -= std::floor(s);
   const double* begin = mesh.data();
   const double* end = begin + mesh.size();
-  int j = static_cast<int>(std::upper_bound(begin, end, s) - begin) - 1;
+  if (from < 0 || from >= ntst() || mesh[from] > s) from = 0;
+  // Most often s is still in the interval `from` (a caller stepping through
+  // increasing times), else the search starts there.
+  int j = s < mesh[from + 1] ? from
+                             : static_cast<int>(std::upper_bound(begin + from, end, s) - begin) - 1;
   j = std::clamp(j, 0, ntst() - 1);
   *z = (s - mesh[j]) / (mesh[j + 1] - mesh[j]);
   return j;
@@ -91,10 +95,6 @@ double RefineExtreme(const double* a, int m, double z0, double sign) {
   }
   return best;
 }
-
-}  // namespace
-
-namespace {
 
 // The tables MeasureOrbit needs for one degree m, built once per thread:
 // the values at 2m + 1 equally spaced samples of an interval and at its
@@ -222,17 +222,12 @@ PeriodicOrbit Remesh(const PeriodicOrbit& orbit, const Eigen::VectorXd& mesh, in
   WithDimension(n, [&]<int D>() {
     const int nn = D > 0 ? D : n;
     std::vector<double> weights(m + 1);
-    // The new node times increase, so the old interval holding each one is
-    // found walking forward (as Locate would: the last j with mesh[j] <= s).
-    const Eigen::VectorXd& old_mesh = orbit.mesh;
-    const int old_intervals = orbit.ntst();
+    // The new node times increase: each one's old interval is searched for
+    // from the previous one's.
     int j = 0;
     for (int c = 0; c < out.nodes.cols() - 1; ++c) {
-      double s = out.NodeTime(c);
-      s -= std::floor(s);
-      if (s < old_mesh[j]) j = 0;
-      while (j + 1 < old_intervals && old_mesh[j + 1] <= s) ++j;
-      const double z = (s - old_mesh[j]) / (old_mesh[j + 1] - old_mesh[j]);
+      double z = 0.0;
+      j = orbit.Locate(out.NodeTime(c), &z, j);
       LagrangeWeights(m, z, weights.data());
       const double* nodes = orbit.nodes.data() + static_cast<size_t>(j) * m * nn;
       double* x = out.nodes.col(c).data();

@@ -21,8 +21,9 @@ struct PeriodicOrbit {
   int node_count() const { return static_cast<int>(nodes.cols()); }
   // Scaled time of node column `column`.
   double NodeTime(int column) const;
-  // Interval containing s (wrapped into [0, 1)) and the local coordinate.
-  int Locate(double s, double* z) const;
+  // Interval containing s (wrapped into [0, 1)) and the local coordinate;
+  // `from` an interval known not to lie after it (for increasing s).
+  int Locate(double s, double* z, int from = 0) const;
   // u(s) and du/ds (the derivative in scaled time: T f(u)).
   Eigen::VectorXd Evaluate(double s) const;
   Eigen::VectorXd Derivative(double s) const;
