@@ -129,7 +129,9 @@ target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt-header-only
                       PRIVATE CLI11::CLI11 Boost::headers)
 target_compile_definitions(bifctl_lib PRIVATE TOML_HEADER_ONLY=1)
 target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
-target_compile_definitions(bifctl_lib PUBLIC
+# For the tests and benchmarks (they find the model files by it); INTERFACE,
+# so that the library's own objects do not depend on where the tree is.
+target_compile_definitions(bifctl_lib INTERFACE
   BIFCTL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(bifctl src/cli/main.cpp)
