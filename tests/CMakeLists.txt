@@ -8,5 +8,11 @@ foreach(test_source ${BIFCTL_TESTS})
   target_compile_definitions(${test_name} PRIVATE
     BIFCTL_BINARY="$<TARGET_FILE:bifctl>")
   add_dependencies(${test_name} bifctl)
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  if(test_name STREQUAL "corpus_test")
+    # The corpus cases are the directories of tests/corpus/ found when ctest
+    # runs (a case added needs no rebuild).
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  else()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()

@@ -227,7 +227,7 @@ V = "500 ft/s"
 mass = "600 slug"
 Ixx = "9000 slug*ft^2"
 Iyy = "50000 slug*ft^2"
-Izz = "60000 slug*ft^2"
+Izz = "58000 slug*ft^2"
 [geometry]
 S = "300 ft^2"
 b = "30 ft"

@@ -173,7 +173,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadModel{"definition cycle",
                  "[states]\nx = 0\n[definitions]\na = \"b\"\nb = \"a + x\"\n"
                  "[equations]\nx = \"a\"\n",
-                 "4:5", "definitions form a cycle: a -> b -> a"},
+                 "4:1", "definitions form a cycle: a -> b -> a"},
         BadModel{"reserved name", "[states]\nsin = 0\n[equations]\nsin = \"1\"\n", "2:1",
                  "reserved"},
         BadModel{"unknown field",

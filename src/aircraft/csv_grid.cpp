@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
+
+#include "bifctl/model/source_text.hpp"
 
 namespace bifctl {
 
@@ -42,9 +45,9 @@ double ParseNumber(const Cell& cell, const std::string& file, int line, const st
   const char* begin = cell.text.data();
   const char* end = begin + cell.text.size();
   const auto [ptr, ec] = std::from_chars(begin, end, v);
-  if (cell.text.empty() || ec != std::errc() || ptr != end) {
+  if (cell.text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
     throw InputError({file, line, cell.column},
-                     fmt::format("{}: '{}' is not a number", what, cell.text));
+                     fmt::format("{}: '{}' is not a finite number", what, Abbreviate(cell.text)));
   }
   return v;
 }
@@ -94,9 +97,10 @@ std::vector<double> CsvGrid::NumericColumns() const {
   for (const std::string& c : columns) {
     double v = 0.0;
     const auto [ptr, ec] = std::from_chars(c.data(), c.data() + c.size(), v);
-    if (c.empty() || ec != std::errc() || ptr != c.data() + c.size()) {
-      throw InputError({file, 1, 0},
-                       fmt::format("header: column breakpoint '{}' is not a number", c));
+    if (c.empty() || ec != std::errc() || ptr != c.data() + c.size() || !std::isfinite(v)) {
+      throw InputError(
+          {file, 1, 0},
+          fmt::format("header: column breakpoint '{}' is not a finite number", Abbreviate(c)));
     }
     out.push_back(v);
   }

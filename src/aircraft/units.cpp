@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "bifctl/model/expression.hpp"
+#include "bifctl/model/source_text.hpp"
 
 namespace bifctl {
 
@@ -96,6 +97,10 @@ std::vector<std::string> KnownUnitNames() {
   return names;
 }
 
+// Exponents beyond this are no unit anyone writes (and their powers leave
+// the range of double).
+constexpr int kMaxExponent = 12;
+
 std::optional<Unit> ParseUnit(std::string_view text, std::string* why) {
   Unit unit;
   unit.text = std::string(text);
@@ -112,7 +117,8 @@ std::optional<Unit> ParseUnit(std::string_view text, std::string* why) {
       ++i;
     const std::string name(text.substr(start, i - start));
     if (name.empty()) {
-      *why = fmt::format("unit '{}': expected a unit name at '{}'", text, text.substr(start));
+      *why = fmt::format("unit '{}': expected a unit name at '{}'", Abbreviate(text),
+                         Abbreviate(text.substr(start)));
       return std::nullopt;
     }
     const BaseUnit* base = nullptr;
@@ -123,12 +129,12 @@ std::optional<Unit> ParseUnit(std::string_view text, std::string* why) {
       std::string suggestion;
       int best = 3;
       for (const BaseUnit& u : kBaseUnits) {
-        const int d = EditDistance(name, u.name);
+        const int d = EditDistance(name, u.name, best);
         if (d < best && std::string_view(u.name) != "1") best = d, suggestion = u.name;
       }
       std::string known;
       for (const auto& n : KnownUnitNames()) known += (known.empty() ? "" : " ") + n;
-      *why = fmt::format("unknown unit '{}'{} (known: {})", name,
+      *why = fmt::format("unknown unit '{}'{} (known: {})", Abbreviate(name),
                          suggestion.empty() ? "" : fmt::format(" (did you mean '{}'?)", suggestion),
                          known);
       return std::nullopt;
@@ -139,7 +145,13 @@ std::optional<Unit> ParseUnit(std::string_view text, std::string* why) {
       const char* begin = text.data() + i;
       const auto [ptr, ec] = std::from_chars(begin, text.data() + text.size(), exponent);
       if (ec != std::errc() || ptr == begin) {
-        *why = fmt::format("unit '{}': '^' must be followed by an integer exponent", text);
+        *why =
+            fmt::format("unit '{}': '^' must be followed by an integer exponent", Abbreviate(text));
+        return std::nullopt;
+      }
+      if (exponent < -kMaxExponent || exponent > kMaxExponent) {
+        *why = fmt::format("unit '{}': exponent {} is out of range (-{} to {})", Abbreviate(text),
+                           exponent, kMaxExponent, kMaxExponent);
         return std::nullopt;
       }
       i += static_cast<size_t>(ptr - begin);
@@ -156,7 +168,7 @@ std::optional<Unit> ParseUnit(std::string_view text, std::string* why) {
       ++i;
       skip_spaces();
       if (i == text.size()) {
-        *why = fmt::format("unit '{}' ends with an operator", text);
+        *why = fmt::format("unit '{}' ends with an operator", Abbreviate(text));
         return std::nullopt;
       }
     }

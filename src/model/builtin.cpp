@@ -8,6 +8,7 @@
 #include "bifctl/aircraft/f16.hpp"
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_file.hpp"
 #include "bifctl/model/text_model.hpp"
 
 namespace bifctl {
@@ -152,9 +153,14 @@ ModelPtr LoadModel(const std::string& name_or_path) {
                                                        "model (built-in: {})",
                                                        names));
   }
-  // Aircraft files (docs/aircraft-files.md) are TOML too, with an [aircraft] table.
-  if (IsAircraftFile(name_or_path)) return AircraftModel::LoadFile(name_or_path);
-  return TextModel::LoadFile(name_or_path);
+  // Aircraft files (docs/aircraft-files.md) are TOML too, with an [aircraft]
+  // table. The file is read once (it may be a pipe).
+  const std::string text = ReadInputFile(name_or_path, "model file");
+  if (IsAircraftText(name_or_path, text)) {
+    const std::string directory = std::filesystem::path(name_or_path).parent_path().string();
+    return AircraftModel::LoadString(text, name_or_path, directory.empty() ? "." : directory);
+  }
+  return TextModel::LoadString(text, name_or_path);
 }
 
 }  // namespace bifctl

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 namespace bifctl {
 
@@ -70,23 +71,168 @@ int32_t TapeBuilder::Emit(const Instruction& raw) {
   return slot;
 }
 
-int32_t TapeBuilder::CompileProduct(const Expression& e, const SymbolResolver& resolve) {
-  // Flatten the chain of * and / into numerator and denominator factors.
-  std::vector<std::pair<const Expression*, bool>> factors;  // (factor, divide)
-  std::function<void(const Expression&, bool)> collect = [&](const Expression& x, bool divide) {
-    if (x.kind == Expression::Kind::kBinary && (x.op == '*' || x.op == '/')) {
-      collect(*x.args[0], divide);
-      collect(*x.args[1], x.op == '/' ? !divide : divide);
+struct TapeBuilder::Frame {
+  Frame(const Expression* e, const SymbolResolver* resolve) : e(e), resolve(resolve) {}
+  const Expression* e;
+  const SymbolResolver* resolve;
+  size_t next = 0;                                          // operands compiled so far
+  int32_t accumulated = -1;                                 // a sum's value so far; a power's base
+  std::vector<int32_t> slots;                               // the operands of a call or a product
+  std::vector<std::pair<const Expression*, bool>> factors;  // a product's (factor, divides)
+  std::function<void(int32_t)> compiled;  // a definition compiled in place of a symbol
+};
+
+int32_t TapeBuilder::Compile(const Expression& e, const SymbolResolver& resolve) {
+  std::vector<Frame> stack;
+  stack.emplace_back(&e, &resolve);
+  int32_t slot = Start(&stack);
+  for (;;) {
+    if (slot < 0) {
+      slot = Start(&stack);  // an operand's frame was pushed
+    } else if (stack.empty()) {
+      return slot;
     } else {
-      factors.emplace_back(&x, divide);
+      slot = Resume(&stack, slot);
     }
+  }
+}
+
+int32_t TapeBuilder::Start(std::vector<Frame>* stack) {
+  using Kind = Expression::Kind;
+  Frame& f = stack->back();
+  const Expression& e = *f.e;
+  auto finish = [&](int32_t slot) {
+    stack->pop_back();
+    return slot;
   };
-  collect(e, false);
+  auto operand = [&](const Expression* x, const SymbolResolver* resolve) {
+    stack->emplace_back(x, resolve);
+    return -1;
+  };
+  switch (e.kind) {
+    case Kind::kNumber:
+      return finish(Emit({OpCode::kConst, -1, -1, 0, e.number}));
+    case Kind::kSymbol: {
+      SymbolRef ref = (*f.resolve)(e);
+      switch (ref.kind) {
+        case SymbolRef::Kind::kState:
+          return finish(Emit({OpCode::kState, ref.index}));
+        case SymbolRef::Kind::kParameter:
+          return finish(Emit({OpCode::kParam, ref.index}));
+        case SymbolRef::Kind::kInput:
+          return finish(Emit({OpCode::kInput, ref.index}));
+        case SymbolRef::Kind::kSlot:
+          return finish(ref.index);
+        case SymbolRef::Kind::kExpression:
+          f.compiled = std::move(ref.compiled);
+          return operand(ref.expression, ref.resolve);
+      }
+      break;
+    }
+    case Kind::kProduct: {
+      // Flatten the nested * and / into numerator and denominator factors.
+      std::vector<std::pair<const Expression*, bool>> pending = {{&e, false}};
+      while (!pending.empty()) {
+        const auto [x, divide] = pending.back();
+        pending.pop_back();
+        if (x->kind == Kind::kProduct) {
+          for (size_t i = x->args.size(); i-- > 0;) {
+            pending.emplace_back(x->args[i].get(), x->ops[i] == '/' ? !divide : divide);
+          }
+        } else {
+          f.factors.emplace_back(x, divide);
+        }
+      }
+      return operand(f.factors[0].first, f.resolve);
+    }
+    case Kind::kNegate:
+    case Kind::kPower:
+    case Kind::kSum:
+    case Kind::kCall:
+      if (!e.args.empty()) return operand(e.args[0].get(), f.resolve);
+      break;
+  }
+  throw ExpressionError(e.offset, e.length, "internal: cannot compile");
+}
+
+int32_t TapeBuilder::Resume(std::vector<Frame>* stack, int32_t slot) {
+  using Kind = Expression::Kind;
+  Frame& f = stack->back();
+  const Expression& e = *f.e;
+  auto finish = [&](int32_t result) {
+    stack->pop_back();
+    return result;
+  };
+  auto operand = [&](const Expression* x) {
+    const SymbolResolver* resolve = f.resolve;  // f moves when the stack grows
+    stack->emplace_back(x, resolve);
+    return -1;
+  };
+  // Integer exponents use repeated multiplication: exact at a = 0 and for
+  // negative a, including their derivatives.
+  auto integer_power = [&](int32_t base, double k) -> std::optional<int32_t> {
+    if (k != std::round(k) || std::abs(k) > 64) return std::nullopt;
+    if (k == 1) return base;
+    return Emit({OpCode::kPowInt, base, -1, static_cast<int32_t>(k)});
+  };
+  ++f.next;
+  switch (e.kind) {
+    case Kind::kSymbol:
+      if (f.compiled) f.compiled(slot);
+      return finish(slot);
+    case Kind::kNegate:
+      return finish(Emit({OpCode::kNeg, slot}));
+    case Kind::kSum:
+      f.accumulated =
+          f.next == 1
+              ? slot
+              : Emit({e.ops[f.next - 1] == '-' ? OpCode::kSub : OpCode::kAdd, f.accumulated, slot});
+      if (f.next < e.args.size()) return operand(e.args[f.next].get());
+      return finish(f.accumulated);
+    case Kind::kPower: {
+      if (f.next == 1) {
+        f.accumulated = slot;
+        // A literal exponent (2, -3) is not compiled at all.
+        const Expression& exponent = *e.args[1];
+        std::optional<double> literal;
+        if (exponent.kind == Kind::kNumber) {
+          literal = exponent.number;
+        } else if (exponent.kind == Kind::kNegate && exponent.args[0]->kind == Kind::kNumber) {
+          literal = -exponent.args[0]->number;
+        }
+        if (literal) {
+          if (auto power = integer_power(slot, *literal)) return finish(*power);
+        }
+        return operand(&exponent);
+      }
+      const int32_t base = f.accumulated;
+      // An exponent folded to a constant: x^(1+1) is x^2.
+      if (IsConst(slot)) {
+        if (auto power = integer_power(base, ConstValue(slot))) return finish(*power);
+        return finish(Emit({OpCode::kPowConst, base, -1, 0, ConstValue(slot)}));
+      }
+      return finish(Emit({OpCode::kPow, base, slot}));
+    }
+    case Kind::kCall:
+      f.slots.push_back(slot);
+      if (f.next < e.args.size()) return operand(e.args[f.next].get());
+      return finish(Emit({FunctionOp(e.name), f.slots[0], f.slots.size() > 1 ? f.slots[1] : -1}));
+    case Kind::kProduct:
+      f.slots.push_back(slot);
+      if (f.next < f.factors.size()) return operand(f.factors[f.next].first);
+      return finish(CombineProduct(f));
+    case Kind::kNumber:
+      break;
+  }
+  throw ExpressionError(e.offset, e.length, "internal: cannot compile");
+}
+
+int32_t TapeBuilder::CombineProduct(const Frame& frame) {
   // slots[varying][divide]
   std::vector<int32_t> groups[2][2];
-  for (const auto& [factor, divide] : factors) {
-    const int32_t slot = Compile(*factor, resolve);
-    groups[Varying(slot)][divide].push_back(slot);
+  for (size_t i = 0; i < frame.factors.size(); ++i) {
+    const int32_t slot = frame.slots[i];
+    groups[Varying(slot)][frame.factors[i].second].push_back(slot);
   }
   auto product = [&](const std::vector<int32_t>& slots) -> int32_t {
     if (slots.empty()) return -1;
@@ -105,70 +251,6 @@ int32_t TapeBuilder::CompileProduct(const Expression& e, const SymbolResolver& r
   int32_t result = varying_num;
   if (fixed >= 0) result = result < 0 ? fixed : Emit({OpCode::kMul, fixed, result});
   return quotient(result, varying_den);
-}
-
-int32_t TapeBuilder::Compile(const Expression& e, const SymbolResolver& resolve) {
-  using Kind = Expression::Kind;
-  switch (e.kind) {
-    case Kind::kNumber:
-      return Emit({OpCode::kConst, -1, -1, 0, e.number});
-    case Kind::kSymbol: {
-      const SymbolRef ref = resolve(e);
-      switch (ref.kind) {
-        case SymbolRef::Kind::kState:
-          return Emit({OpCode::kState, ref.index});
-        case SymbolRef::Kind::kParameter:
-          return Emit({OpCode::kParam, ref.index});
-        case SymbolRef::Kind::kInput:
-          return Emit({OpCode::kInput, ref.index});
-        case SymbolRef::Kind::kSlot:
-          return ref.index;
-      }
-      break;
-    }
-    case Kind::kUnary:
-      return Emit({OpCode::kNeg, Compile(*e.args[0], resolve)});
-    case Kind::kBinary: {
-      if (e.op == '*' || e.op == '/') return CompileProduct(e, resolve);
-      const int32_t a = Compile(*e.args[0], resolve);
-      if (e.op == '^') {
-        // Integer exponents use repeated multiplication: exact at a = 0
-        // and for negative a, including their derivatives.
-        const Expression& exponent = *e.args[1];
-        double k = 0.0;
-        bool constant = false;
-        if (exponent.kind == Kind::kNumber) {
-          k = exponent.number;
-          constant = true;
-        } else if (exponent.kind == Kind::kUnary && exponent.args[0]->kind == Kind::kNumber) {
-          k = -exponent.args[0]->number;
-          constant = true;
-        }
-        if (constant && k == std::round(k) && std::abs(k) <= 64) {
-          if (k == 1) return a;
-          return Emit({OpCode::kPowInt, a, -1, static_cast<int32_t>(k)});
-        }
-        const int32_t b = Compile(exponent, resolve);
-        if (IsConst(b)) return Emit({OpCode::kPowConst, a, -1, 0, ConstValue(b)});
-        return Emit({OpCode::kPow, a, b});
-      }
-      const int32_t b = Compile(*e.args[1], resolve);
-      switch (e.op) {
-        case '+':
-          return Emit({OpCode::kAdd, a, b});
-        case '-':
-          return Emit({OpCode::kSub, a, b});
-      }
-      break;
-    }
-    case Kind::kCall: {
-      const OpCode op = FunctionOp(e.name);
-      const int32_t a = Compile(*e.args[0], resolve);
-      const int32_t b = e.args.size() > 1 ? Compile(*e.args[1], resolve) : -1;
-      return Emit({op, a, b});
-    }
-  }
-  throw ExpressionError(e.offset, e.length, "internal: cannot compile");
 }
 
 namespace {

@@ -4,13 +4,15 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <fstream>
+#include <cmath>
 #include <map>
 #include <set>
-#include <sstream>
 
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/gradient.hpp"
+#include "bifctl/model/input_file.hpp"
+#include "bifctl/model/source_text.hpp"
+#include "bifctl/model/toml_guard.hpp"
 #include "bifctl/model/values.hpp"
 
 namespace bifctl {
@@ -20,10 +22,7 @@ namespace {
 // Reads one model file; every error names file, line, column.
 class Loader {
  public:
-  Loader(std::string text, std::string file) : text_(std::move(text)), file_(std::move(file)) {
-    std::istringstream in(text_);
-    for (std::string line; std::getline(in, line);) lines_.push_back(line);
-  }
+  Loader(std::string text, std::string file) : source_(std::move(text)), file_(std::move(file)) {}
 
   void Load(ModelSource* source, Tape* equations, Tape* outputs);
 
@@ -32,22 +31,24 @@ class Loader {
     return {file_, static_cast<int>(pos.line), static_cast<int>(pos.column)};
   }
   SourceLocation At(const toml::node& node) const { return At(node.source().begin); }
-  // The source line with a caret under the column.
-  std::string Excerpt(const SourceLocation& where, int length = 1) const {
-    if (where.line <= 0 || where.line > static_cast<int>(lines_.size())) return "";
-    const std::string& line = lines_[where.line - 1];
-    std::string caret(std::max(where.column - 1, 0), ' ');
-    caret += '^';
-    if (length > 1) caret += std::string(length - 1, '~');
-    return line + "\n    " + caret;
-  }
   [[noreturn]] void Fail(const SourceLocation& where, const std::string& message,
                          int length = 1) const {
-    throw InputError(where, message, Excerpt(where, length));
+    throw InputError(where, message, source_.ExcerptAt(where.line, where.column, length));
   }
 
-  // Location of character `offset` of the string value held by `node`.
-  SourceLocation InString(const toml::node& node, int offset) const;
+  // Location of byte `offset` of the string value held by `node`.
+  SourceLocation InString(const toml::node& node, size_t offset) const {
+    const SourceLocation where = At(node);
+    const auto p = source_.InString(where.line, where.column, offset);
+    return {file_, p.line, p.column};
+  }
+  // An error at bytes [offset, offset + length) of the string held by `node`.
+  [[noreturn]] void FailInString(const toml::node& node, size_t offset, size_t length,
+                                 const std::string& message) const {
+    const SourceLocation begin = InString(node, offset);
+    const SourceLocation end = InString(node, offset + std::max<size_t>(length, 1));
+    Fail(begin, message, end.line == begin.line ? std::max(end.column - begin.column, 1) : 1);
+  }
 
   // Entries of a table in file order (toml++ tables are sorted by key).
   std::vector<std::pair<std::string, const toml::node*>> Ordered(const toml::table& table) {
@@ -96,9 +97,8 @@ class Loader {
   std::unique_ptr<Expression> ReadExpression(const toml::node& node, const std::string& what,
                                              std::string* text);
 
-  std::string text_;
+  SourceText source_;
   std::string file_;
-  std::vector<std::string> lines_;
   std::map<std::string, std::pair<std::string, int>> kinds_;
   // Where the key of each value node is, for messages about the key.
   std::map<const toml::node*, toml::source_position> key_position_;
@@ -108,33 +108,14 @@ class Loader {
   }
 };
 
-SourceLocation Loader::InString(const toml::node& node, int offset) const {
-  SourceLocation where = At(node);
-  if (where.line <= 0 || where.line > static_cast<int>(lines_.size())) return where;
-  // Skip the opening quotes (and the newline right after a """ opener).
-  int line = where.line - 1;
-  size_t col = static_cast<size_t>(where.column - 1);
-  const std::string& first = lines_[line];
-  size_t quotes = 1;
-  if (first.compare(col, 3, "\"\"\"") == 0 || first.compare(col, 3, "'''") == 0) quotes = 3;
-  col += quotes;
-  if (quotes == 3 && col >= first.size()) {
-    ++line;
-    col = 0;
-  }
-  for (int i = 0; i < offset && line < static_cast<int>(lines_.size()); ++i) {
-    if (col >= lines_[line].size()) {
-      ++line;
-      col = 0;
-    } else {
-      ++col;
-    }
-  }
-  return {file_, line + 1, static_cast<int>(col) + 1};
-}
-
 double Loader::ReadNumber(const toml::node& node, const std::string& what) const {
-  if (auto v = node.value<double>()) return *v;
+  if (auto v = node.value<double>()) {
+    if (!std::isfinite(*v)) {
+      Fail(At(node), fmt::format("{}: {} is not a finite number", what,
+                                 std::isnan(*v) ? "nan" : (*v > 0 ? "inf" : "-inf")));
+    }
+    return *v;
+  }
   if (auto s = node.value<std::string>()) {
     if (auto v = ParseValue(*s)) return *v;
     Fail(At(node), fmt::format("{}: '{}' is not a number (examples: 0.25, "
@@ -189,15 +170,16 @@ std::unique_ptr<Expression> Loader::ReadExpression(const toml::node& node, const
   try {
     return ParseExpression(*text);
   } catch (const ExpressionError& e) {
-    Fail(InString(node, e.offset), fmt::format("{}: {}", what, e.what()), std::max(e.length, 1));
+    FailInString(node, e.offset, e.length, fmt::format("{}: {}", what, e.what()));
   }
 }
 
 void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   ModelInfo* info = &source->info;
+  CheckTomlText(source_, file_);
   toml::table root;
   try {
-    root = toml::parse(text_, file_);
+    root = toml::parse(source_.text(), file_);
   } catch (const toml::parse_error& e) {
     Fail(At(e.source().begin), std::string(e.description()));
   }
@@ -269,59 +251,78 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   }
 
   TapeBuilder builder;
-  std::map<std::string, int32_t> definition_slot;
-  std::vector<int> state_of_definition;  // 0 new, 1 in progress, 2 done
-  state_of_definition.assign(definitions.size(), 0);
-  std::vector<std::string> chain;
+  // A definition is compiled where it is first used (so the program is as a
+  // recursive compilation makes it), through SymbolRef::kExpression: chains of
+  // any length without recursion.
+  enum class Progress { kNew, kCompiling, kDone };
+  std::vector<Progress> progress(definitions.size(), Progress::kNew);
+  std::vector<int32_t> definition_slot(definitions.size(), -1);
+  std::vector<size_t> chain;  // definitions being compiled, outermost first
+  std::vector<SymbolResolver> definition_resolvers;
 
-  // Resolves a symbol in the expression held by `node`; compiles
-  // definitions on first use (depth first, so cycles are found).
-  std::function<SymbolRef(const Expression&, const toml::node&, const std::string&)> resolve;
-  std::function<int32_t(size_t)> compile_definition = [&](size_t i) {
-    Definition& d = definitions[i];
-    if (state_of_definition[i] == 2) return definition_slot[d.name];
-    if (state_of_definition[i] == 1) {
-      std::string cycle;
-      auto start = std::find(chain.begin(), chain.end(), d.name);
-      for (auto it = start; it != chain.end(); ++it) cycle += *it + " -> ";
-      cycle += d.name;
-      Fail(At(*d.node), fmt::format("definitions form a cycle: {}", cycle),
-           static_cast<int>(d.name.size()));
-    }
-    state_of_definition[i] = 1;
-    chain.push_back(d.name);
-    const int32_t slot = builder.Compile(
-        *d.expression, [&](const Expression& s) { return resolve(s, *d.node, d.text); });
-    chain.pop_back();
-    state_of_definition[i] = 2;
-    definition_slot[d.name] = slot;
-    return slot;
-  };
-  resolve = [&](const Expression& symbol, const toml::node& node,
-                const std::string& text) -> SymbolRef {
+  // Resolves a symbol in the expression held by `node`.
+  auto resolve = [&](const Expression& symbol, const toml::node& node) -> SymbolRef {
     const std::string& name = symbol.name;
     if (auto i = info->FindState(name)) return {SymbolRef::Kind::kState, *i};
     if (auto i = info->FindParameter(name)) return {SymbolRef::Kind::kParameter, *i};
     if (auto i = info->FindInput(name)) return {SymbolRef::Kind::kInput, *i};
-    if (auto it = definition_index.find(name); it != definition_index.end())
-      return {SymbolRef::Kind::kSlot, compile_definition(it->second)};
+    if (auto it = definition_index.find(name); it != definition_index.end()) {
+      const size_t i = it->second;
+      if (progress[i] == Progress::kDone) return {SymbolRef::Kind::kSlot, definition_slot[i]};
+      if (progress[i] == Progress::kCompiling) {
+        const Definition& d = definitions[i];
+        const auto start = std::find(chain.begin(), chain.end(), i);
+        std::vector<std::string> names;
+        for (auto c = start; c != chain.end(); ++c) names.push_back(definitions[*c].name);
+        names.push_back(d.name);
+        // A long cycle is shown by its ends.
+        std::string cycle;
+        for (size_t k = 0; k < names.size(); ++k) {
+          if (names.size() > 12 && k == 6) {
+            cycle += fmt::format("... ({} more) -> ", names.size() - 12);
+            k = names.size() - 6;
+          }
+          cycle += names[k] + (k + 1 < names.size() ? " -> " : "");
+        }
+        Fail(KeyOf(*d.node), fmt::format("definitions form a cycle: {}", cycle),
+             static_cast<int>(d.name.size()));
+      }
+      progress[i] = Progress::kCompiling;
+      chain.push_back(i);
+      return {SymbolRef::Kind::kExpression, 0, definitions[i].expression.get(),
+              &definition_resolvers[i], [&, i](int32_t slot) {
+                progress[i] = Progress::kDone;
+                definition_slot[i] = slot;
+                chain.pop_back();
+              }};
+    }
     std::string suggestion;
     int best = 3;
     for (const auto& [known, kind] : kinds_) {
-      const int d = EditDistance(name, known);
+      const int d = EditDistance(name, known, best);
       if (d < best) {
         best = d;
         suggestion = known;
       }
     }
-    (void)text;
-    Fail(InString(node, symbol.offset),
-         fmt::format(
-             "unknown symbol '{}'{}", name,
-             suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", suggestion)),
-         static_cast<int>(name.size()));
+    FailInString(
+        node, symbol.offset, name.size(),
+        fmt::format(
+            "unknown symbol '{}'{}", name,
+            suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", suggestion)));
   };
-  for (size_t i = 0; i < definitions.size(); ++i) compile_definition(i);
+  for (size_t i = 0; i < definitions.size(); ++i) {
+    definition_resolvers.push_back(
+        [&, i](const Expression& s) { return resolve(s, *definitions[i].node); });
+  }
+  for (size_t i = 0; i < definitions.size(); ++i) {
+    if (progress[i] == Progress::kDone) continue;
+    progress[i] = Progress::kCompiling;
+    chain.push_back(i);
+    definition_slot[i] = builder.Compile(*definitions[i].expression, definition_resolvers[i]);
+    progress[i] = Progress::kDone;
+    chain.pop_back();
+  }
 
   // Equations: exactly one per state.
   const toml::table* equations = Section(root, "equations");
@@ -337,7 +338,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
       std::string text;
       auto e = ReadExpression(*node, fmt::format("equation for '{}'", name), &text);
       equation_slot[*index] =
-          builder.Compile(*e, [&](const Expression& s) { return resolve(s, *node, text); });
+          builder.Compile(*e, [&](const Expression& s) { return resolve(s, *node); });
       source->equations[*index] = text;
     }
   }
@@ -379,21 +380,27 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
       }
       std::string text;
       auto e = ReadExpression(*expression_node, fmt::format("output '{}'", name), &text);
-      // Definitions are compiled again into this program as needed.
-      std::map<std::string, int32_t> local_definitions;
-      std::function<SymbolRef(const Expression&, const toml::node&)> output_resolve;
-      output_resolve = [&](const Expression& s, const toml::node& where) -> SymbolRef {
+      // Definitions are compiled again into this program as needed (the
+      // first compilation found any cycle).
+      std::map<size_t, int32_t> local_definitions;
+      std::vector<std::unique_ptr<SymbolResolver>> output_resolvers;
+      std::function<SymbolRef(const Expression&, const toml::node&)> output_resolve =
+          [&](const Expression& s, const toml::node& where) -> SymbolRef {
         if (auto it = definition_index.find(s.name); it != definition_index.end()) {
-          auto found = local_definitions.find(s.name);
-          if (found != local_definitions.end()) return {SymbolRef::Kind::kSlot, found->second};
-          const Definition& d = definitions[it->second];
-          const int32_t slot = output_builder.Compile(*d.expression, [&](const Expression& inner) {
-            return output_resolve(inner, *d.node);
-          });
-          local_definitions[s.name] = slot;
-          return {SymbolRef::Kind::kSlot, slot};
+          const size_t i = it->second;
+          if (auto found = local_definitions.find(i); found != local_definitions.end()) {
+            return {SymbolRef::Kind::kSlot, found->second};
+          }
+          const Definition& d = definitions[i];
+          output_resolvers.push_back(std::make_unique<SymbolResolver>(
+              [&output_resolve, node = d.node](const Expression& inner) {
+                return output_resolve(inner, *node);
+              }));
+          return {SymbolRef::Kind::kExpression, 0, d.expression.get(),
+                  output_resolvers.back().get(),
+                  [&, i](int32_t slot) { local_definitions[i] = slot; }};
         }
-        return resolve(s, where, "");
+        return resolve(s, where);
       };
       output_builder.AddResult(output_builder.Compile(
           *e, [&](const Expression& s) { return output_resolve(s, *expression_node); }));
@@ -417,11 +424,7 @@ std::shared_ptr<TextModel> TextModel::LoadString(const std::string& text,
 }
 
 std::shared_ptr<TextModel> TextModel::LoadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "cannot open the model file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return LoadString(buffer.str(), path);
+  return LoadString(ReadInputFile(path, "model file"), path);
 }
 
 template <class T>

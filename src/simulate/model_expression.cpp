@@ -5,14 +5,20 @@
 #include <algorithm>
 
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/source_text.hpp"
 
 namespace bifctl {
 
 namespace {
 
 void ShiftOffsets(Expression* e, int shift) {
-  e->offset += shift;
-  for (auto& a : e->args) ShiftOffsets(a.get(), shift);
+  std::vector<Expression*> pending = {e};
+  while (!pending.empty()) {
+    Expression* x = pending.back();
+    pending.pop_back();
+    x->offset += shift;
+    for (auto& a : x->args) pending.push_back(a.get());
+  }
 }
 
 }  // namespace
@@ -20,9 +26,10 @@ void ShiftOffsets(Expression* e, int shift) {
 void ThrowAtText(const std::string& what, const std::string& message, const std::string& text,
                  size_t offset, size_t length) {
   offset = std::min(offset, text.size());
-  const std::string caret =
-      std::string(offset, ' ') + "^" + std::string(length > 1 ? length - 1 : 0, '~');
-  throw InputError(fmt::format("{}: {}\n    {}\n    {}", what, message, text, caret));
+  const int column = ColumnOfByte(text, offset);
+  const int end = ColumnOfByte(text, offset + std::max<size_t>(length, 1));
+  throw InputError(fmt::format("{}: {}\n    {}", what, message,
+                               Excerpt(text, column, std::max(end - column, 1))));
 }
 
 std::unique_ptr<Expression> ParseExpressionPart(const std::string& full_text, size_t begin,
@@ -70,7 +77,7 @@ ModelExpression ModelExpression::Build(const std::string& full_text, std::unique
     auto consider = [&](const std::vector<Symbol>& symbols, bool ok) {
       if (!ok) return;
       for (const auto& c : symbols) {
-        const int d = EditDistance(name, c.name);
+        const int d = EditDistance(name, c.name, best_distance);
         if (d < best_distance) best_distance = d, best = c.name;
       }
     };
@@ -105,8 +112,8 @@ ModelExpression ModelExpression::CompileDifference(const std::string& full_text,
   auto lhs = ParseExpressionPart(full_text, lhs_begin, lhs_end, what);
   auto rhs = ParseExpressionPart(full_text, rhs_begin, rhs_end, what);
   auto difference = std::make_unique<Expression>();
-  difference->kind = Expression::Kind::kBinary;
-  difference->op = '-';
+  difference->kind = Expression::Kind::kSum;
+  difference->ops = "+-";
   difference->offset = lhs->offset;
   difference->length = rhs->offset + rhs->length - lhs->offset;
   difference->args.push_back(std::move(lhs));

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bifctl/aircraft/reduced_forms.hpp"
@@ -73,7 +74,9 @@ extern template class GenericModel<AircraftModel>;
 
 // True for a path ending in ".aircraft.toml" or a TOML file with a top-level
 // [aircraft] table (so that LoadModel can tell aircraft files from model
-// files).
+// files): IsAircraftText given the file's text (read once, so that a pipe
+// works), IsAircraftFile reading it.
+bool IsAircraftText(const std::string& path, std::string_view text);
 bool IsAircraftFile(const std::string& path);
 
 }  // namespace bifctl

@@ -93,28 +93,46 @@ class Tape {
   uint64_t id_ = 0;
 };
 
-// Resolves a symbol name to an instruction (state, parameter, input) or to a
-// previously compiled slot (a definition). Throws ExpressionError to reject.
-struct SymbolRef {
-  enum class Kind { kState, kParameter, kInput, kSlot } kind;
-  int index;
-};
+// Resolves a symbol name to an instruction (state, parameter, input), to a
+// previously compiled slot, or to an expression compiled in its place (a
+// definition on its first use). Throws ExpressionError (or InputError) to
+// reject.
+struct SymbolRef;
 using SymbolResolver = std::function<SymbolRef(const Expression& symbol)>;
+struct SymbolRef {
+  enum class Kind { kState, kParameter, kInput, kSlot, kExpression } kind;
+  int index = 0;
+  // kExpression: `expression` is compiled where the symbol stands, its own
+  // symbols resolved by `*resolve` (which must outlive the compilation), and
+  // `compiled` is told its slot (so that later uses are kSlot). Chains of
+  // definitions of any length compile without recursion.
+  const Expression* expression = nullptr;
+  const SymbolResolver* resolve = nullptr;
+  std::function<void(int32_t)> compiled = nullptr;
+};
 
 class TapeBuilder {
  public:
-  // Compiles an expression and returns its slot.
+  // Compiles an expression and returns its slot. The walk is iterative (an
+  // explicit stack), in the order a recursive walk takes: operands left to
+  // right, a definition's code where its first use is.
   int32_t Compile(const Expression& e, const SymbolResolver& resolve);
   void AddResult(int32_t slot) { tape_.results_.push_back(slot); }
   // Reorders parameter-only instructions first and returns the program.
   Tape Finish();
 
  private:
+  struct Frame;
   int32_t Emit(const Instruction& in);
+  // Starts compiling frame.e: returns its slot when it needs no operand
+  // compiled first, -1 after pushing the first operand's frame.
+  int32_t Start(std::vector<Frame>* stack);
+  // Takes the slot of the operand just compiled; the same protocol.
+  int32_t Resume(std::vector<Frame>* stack, int32_t operand);
   // Products and quotients are regrouped so that factors depending on
   // parameters only are combined once (and cached), e.g. (c*p*s)/V becomes
   // (c*s/V)*p: a few ulps of difference, one division less per call.
-  int32_t CompileProduct(const Expression& e, const SymbolResolver& resolve);
+  int32_t CombineProduct(const Frame& frame);
   bool Varying(int32_t slot) const { return varying_[slot] != 0; }
   bool IsConst(int32_t slot) const { return tape_.code_[slot].op == OpCode::kConst; }
   double ConstValue(int32_t slot) const { return tape_.code_[slot].value; }

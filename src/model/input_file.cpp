@@ -1,0 +1,39 @@
+#include "bifctl/model/input_file.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_limits.hpp"
+
+namespace bifctl {
+
+std::string ReadInputFile(const std::string& path, const std::string& what) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    throw InputError({path, 0, 0}, fmt::format("is a directory, not a {}", what));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw InputError({path, 0, 0}, fmt::format("cannot open the {} ({})", what,
+                                               std::strerror(errno ? errno : ENOENT)));
+  }
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxInputFileBytes) {
+      throw InputError({path, 0, 0},
+                       fmt::format("the {} is larger than {} MiB, the limit on input files", what,
+                                   kMaxInputFileBytes >> 20));
+    }
+  }
+  if (in.bad()) throw InputError({path, 0, 0}, fmt::format("cannot read the {}", what));
+  return text;
+}
+
+}  // namespace bifctl

@@ -1,0 +1,193 @@
+#include "bifctl/model/toml_guard.hpp"
+
+#include <fmt/format.h>
+
+#include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_limits.hpp"
+
+namespace bifctl {
+
+namespace {
+
+bool IsBareKeyCharacter(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-';
+}
+
+class Scanner {
+ public:
+  Scanner(const SourceText& source, const std::string& file)
+      : source_(source), text_(source.text()), file_(file) {}
+
+  void Run() {
+    if (text_.size() > kMaxInputFileBytes) {
+      throw InputError({file_, 0, 0}, fmt::format("the file is larger than {} MiB, the limit on "
+                                                  "input files",
+                                                  kMaxInputFileBytes >> 20));
+    }
+    for (int line = 1; line <= source_.line_count(); ++line) {
+      if (source_.Line(line).size() > kMaxLineBytes) {
+        Fail(source_.LineStart(line) + kMaxLineBytes,
+             fmt::format("line {} is {} bytes long, longer than the limit of {} MiB", line,
+                         source_.Line(line).size(), kMaxLineBytes >> 20));
+      }
+    }
+    size_t i = text_.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a byte-order mark
+    while (i < text_.size()) {
+      const char c = text_[i];
+      if (c == '#') {
+        i = Comment(i);
+      } else if (c == '"' || c == '\'') {
+        const bool multi = text_.compare(i, 3, std::string(3, c)) == 0;
+        const size_t end = multi ? MultiLineString(i) : String(i);
+        EndPart(multi);
+        if (!multi) StartPart(i);
+        i = end;
+        EndPart(false);
+        continue;
+      } else if (static_cast<unsigned char>(c) >= 0x80) {
+        NonAscii(i);
+      } else if (IsBareKeyCharacter(c)) {
+        if (!in_part_) StartPart(i);
+        in_part_ = true;
+        ++i;
+      } else if (c == '.') {
+        if (parts_ > 0 && !after_dot_) {
+          after_dot_ = true;
+        } else {
+          parts_ = 0;
+        }
+        in_part_ = false;
+        ++i;
+      } else if (c == ' ' || c == '\t') {
+        in_part_ = false;
+        ++i;
+      } else {
+        parts_ = 0;
+        after_dot_ = in_part_ = false;
+        if (c == '[' || c == '{') {
+          if (++depth_ > kMaxTomlNesting) {
+            Fail(i, fmt::format("arrays and inline tables nest deeper than {} levels",
+                                kMaxTomlNesting));
+          }
+        } else if ((c == ']' || c == '}') && depth_ > 0) {
+          --depth_;
+        }
+        ++i;
+      }
+    }
+  }
+
+ private:
+  [[noreturn]] void Fail(size_t offset, const std::string& message) const {
+    const int line = LineOf(offset);
+    const int column = ColumnOfByte(source_.Line(line), offset - source_.LineStart(line));
+    throw InputError({file_, line, column}, message, source_.ExcerptAt(line, column));
+  }
+  int LineOf(size_t offset) const {
+    int lo = 1, hi = source_.line_count();
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (source_.LineStart(mid) <= offset) {
+        lo = mid;
+      } else {
+        hi = mid - 1;
+      }
+    }
+    return lo;
+  }
+
+  // A key part (bare or quoted) starts at byte i: it continues a dotted key
+  // right after a dot, and starts a new one otherwise.
+  void StartPart(size_t i) {
+    parts_ = after_dot_ ? parts_ + 1 : 1;
+    after_dot_ = false;
+    if (parts_ > kMaxTomlKeyParts) {
+      Fail(i, fmt::format("a dotted key has more than {} parts", kMaxTomlKeyParts));
+    }
+  }
+  void EndPart(bool reset) {
+    in_part_ = false;
+    if (reset) parts_ = 0, after_dot_ = false;
+  }
+
+  [[noreturn]] void NonAscii(size_t i) const {
+    const size_t n = Utf8SequenceLength(text_, i);
+    if (n == 0) InvalidUtf8(i);
+    Fail(i, fmt::format("character '{}' outside a string or comment: TOML keys without quotes are "
+                        "ASCII letters, digits, '_' and '-' (quote the key)",
+                        text_.substr(i, n)));
+  }
+  [[noreturn]] void InvalidUtf8(size_t i) const {
+    Fail(i, fmt::format("invalid UTF-8 (byte 0x{:02X}); the file must be UTF-8",
+                        static_cast<unsigned char>(text_[i])));
+  }
+  // Past a character inside a string or comment, checking its encoding.
+  size_t Character(size_t i) const {
+    const size_t n = Utf8SequenceLength(text_, i);
+    if (n == 0) InvalidUtf8(i);
+    return i + n;
+  }
+
+  size_t Comment(size_t i) const {
+    while (i < text_.size() && text_[i] != '\n') i = Character(i);
+    return i;
+  }
+  // A single-line string from its opening quote to past its closing quote.
+  // One that the line ends first is refused here: toml++ would call the
+  // line break an "unescaped control character".
+  size_t String(size_t i) const {
+    const size_t open = i;
+    const char quote = text_[i++];
+    while (i < text_.size() && text_[i] != '\n' && text_[i] != '\r') {
+      if (text_[i] == quote) return i + 1;
+      if (quote == '"' && text_[i] == '\\' && i + 1 < text_.size() && text_[i + 1] != '\n' &&
+          text_[i + 1] != '\r') {
+        i = Character(i + 1);
+        continue;
+      }
+      i = Character(i);
+    }
+    Fail(open, quote == '"'
+                   ? "the string is not closed on its line (a string in \" ends with an "
+                     "unescaped \"; a string of several lines is written in \"\"\")"
+                   : "the literal string is not closed on its line (a string in ' ends with '; "
+                     "a string of several lines is written in ''')");
+  }
+  size_t MultiLineString(size_t i) const {
+    const size_t start = i;
+    const char quote = text_[i];
+    const std::string delimiter(3, quote);
+    i += 3;
+    while (i < text_.size()) {
+      if (text_.compare(i, 3, delimiter) == 0) {
+        i += 3;
+        // Up to two more quotes belong to the value.
+        for (int k = 0; k < 2 && i < text_.size() && text_[i] == quote; ++k) ++i;
+        return i;
+      }
+      if (quote == '"' && text_[i] == '\\' && i + 1 < text_.size()) {
+        i = Character(i + 1);
+        continue;
+      }
+      i = Character(i);
+    }
+    Fail(start, fmt::format("the multi-line string is never closed (it ends with {})", delimiter));
+  }
+
+  const SourceText& source_;
+  const std::string& text_;
+  const std::string& file_;
+  int depth_ = 0;
+  int parts_ = 0;
+  bool after_dot_ = false;
+  bool in_part_ = false;
+};
+
+}  // namespace
+
+void CheckTomlText(const SourceText& source, const std::string& file) {
+  Scanner(source, file).Run();
+}
+
+}  // namespace bifctl
