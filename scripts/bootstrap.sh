@@ -75,8 +75,24 @@ case "$mode" in
           sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; } ||
         echo "chromium unavailable: the browser test of the HTML report will be skipped"
     fi
-    cd "$build_dir"
-    ctest --output-on-failure -j"$(nproc)"
+    # Optional: clang and its libFuzzer runtime for the fuzz targets
+    # (fuzz/run.sh, docs/fuzzing.md), which are skipped without them.
+    fuzz_missing=()
+    for p in clang libclang-rt-dev; do
+      dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || fuzz_missing+=("$p")
+    done
+    if [ "${#fuzz_missing[@]}" -gt 0 ]; then
+      echo "installing (optional): ${fuzz_missing[*]}"
+      fuzz_install() {
+        sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${fuzz_missing[@]}" >/dev/null
+      }
+      fuzz_install || { sudo_if_needed apt-get update -qq && fuzz_install; } ||
+        echo "clang/libFuzzer unavailable: the fuzz targets will be skipped"
+    fi
+    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)")
+    # The three fuzz targets, 30 s each on their seed corpora (about 5
+    # minutes with their build on 2 cores).
+    bash fuzz/run.sh "$build_dir/fuzz" 30
     ;;
   *)
     echo "usage: bash scripts/bootstrap.sh [main|test]" >&2

@@ -1,7 +1,11 @@
 #include "bifctl/model/expression.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "bifctl/model/input_limits.hpp"
 #include "bifctl/model/tape.hpp"
 
 namespace bifctl {
@@ -125,6 +129,127 @@ TEST(Expression, ToStringRoundTrips) {
   }
   EXPECT_EQ(ToString(*ParseExpression("a - (b - c)")), "a - (b - c)");
   EXPECT_EQ(ToString(*ParseExpression("(2^3)^2")), "(2^3)^2");
+}
+
+std::string Repeat(const std::string& s, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += s;
+  return out;
+}
+
+// The offset of the error for `text`, -1 without one.
+int ErrorOffset(const std::string& text, std::string* message = nullptr) {
+  try {
+    ParseExpression(text);
+  } catch (const ExpressionError& e) {
+    if (message) *message = e.what();
+    return e.offset;
+  }
+  return -1;
+}
+
+TEST(ExpressionLimits, NestingUpToTheLimitAndAClearErrorBeyond) {
+  const int n = kMaxExpressionDepth;
+  EXPECT_DOUBLE_EQ(Eval(Repeat("(", n) + "x" + Repeat(")", n)), 0.5);
+  std::string message;
+  EXPECT_EQ(ErrorOffset(Repeat("(", n + 1) + "x" + Repeat(")", n + 1), &message), n);
+  EXPECT_EQ(message,
+            "the expression nests deeper than 256 levels (parentheses, function calls, unary "
+            "minus signs and the exponents of ^ each open one)");
+  EXPECT_EQ(ErrorOffset(Repeat("(", 20000) + "x" + Repeat(")", 20000)), n);
+  // Unary minus signs: 256 levels; an even number of them is the identity.
+  EXPECT_DOUBLE_EQ(Eval(Repeat("-", n) + "x"), 0.5);
+  EXPECT_EQ(ErrorOffset(Repeat("-", 1000000) + "x"), n);
+  EXPECT_EQ(ErrorOffset(Repeat("- ", n + 1) + "x"), 2 * n);
+  // A unary plus changes nothing and opens no level.
+  EXPECT_DOUBLE_EQ(Eval(Repeat("+", 500000) + "x"), 0.5);
+  // Calls and powers.
+  EXPECT_EQ(ErrorOffset(Repeat("sin(", 100000) + "x" + Repeat(")", 100000)), 4 * n);
+  std::string tower = "x";
+  for (int i = 0; i < 200000; ++i) tower += "^x";
+  EXPECT_EQ(ErrorOffset(tower), 2 * n + 1);
+  std::string fine = "x";
+  for (int i = 0; i < n; ++i) fine += "^1";
+  EXPECT_DOUBLE_EQ(Eval(fine), 0.5);
+}
+
+TEST(ExpressionLimits, LongExpressionsAreRefused) {
+  std::string message;
+  EXPECT_EQ(ErrorOffset(std::string(kMaxExpressionBytes + 1, ' ') + "x", &message), 0);
+  EXPECT_EQ(message, "the expression is 1048578 bytes long, longer than the limit of 1 MiB");
+}
+
+TEST(Expression, FlatSumsAndProductsAreOneNodeEvaluatedLeftToRight) {
+  std::string sum = "x", product = "x";
+  double expected_sum = 0.5, expected_product = 0.5;
+  for (int i = 1; i < 20000; ++i) {
+    const double c = 1.0 + i * 1e-7;
+    sum += (i % 3 ? " + " : " - ") + fmt::format("{:.17g}", c) + "*y";
+    expected_sum = i % 3 ? expected_sum + c * -1.25 : expected_sum - c * -1.25;
+    product += "*1.0000001";
+    expected_product *= 1.0000001;
+  }
+  const auto e = ParseExpression(sum);
+  EXPECT_EQ(e->kind, Expression::Kind::kSum);
+  EXPECT_EQ(e->args.size(), 20000u);
+  EXPECT_EQ(e->ops.substr(0, 4), "+++-");
+  EXPECT_EQ(Eval(sum), expected_sum);  // bitwise: the same order of operations
+  const auto p = ParseExpression(product);
+  EXPECT_EQ(p->kind, Expression::Kind::kProduct);
+  EXPECT_EQ(p->args.size(), 20000u);
+  // Constant factors are folded first ((c*...*c)*x), then times x.
+  double constants = 1.0000001;
+  for (int i = 2; i < 20000; ++i) constants *= 1.0000001;
+  EXPECT_EQ(Eval(product), constants * 0.5);
+  (void)expected_product;
+}
+
+TEST(Expression, TheWalkersDoNotRecurseOnADeepTreeBuiltByHand) {
+  // 1,000,000 nested negations (deeper than the parser allows): collected
+  // and freed without recursion.
+  auto e = std::make_unique<Expression>();
+  e->kind = Expression::Kind::kSymbol;
+  e->name = "x";
+  for (int i = 0; i < 1000000; ++i) {
+    auto negate = std::make_unique<Expression>();
+    negate->kind = Expression::Kind::kNegate;
+    negate->args.push_back(std::move(e));
+    e = std::move(negate);
+  }
+  std::vector<const Expression*> symbols;
+  CollectSymbols(*e, &symbols);
+  ASSERT_EQ(symbols.size(), 1u);
+  EXPECT_EQ(symbols[0]->name, "x");
+  TapeBuilder builder;
+  builder.AddResult(builder.Compile(*e, [](const Expression&) {
+    return SymbolRef{SymbolRef::Kind::kState, 0};
+  }));
+  const Tape tape = builder.Finish();
+  const double x = 0.25;
+  std::vector<double> scratch(tape.code().size());
+  tape.Run<double>(&x, nullptr, nullptr, scratch.data());
+  EXPECT_EQ(scratch[tape.results()[0]], 0.25);  // an even number of signs
+  e.reset();
+}
+
+TEST(Expression, SymbolsAreCollectedLeftToRight) {
+  const auto e = ParseExpression("a + b*sin(c - d)^e/f");
+  std::vector<const Expression*> symbols;
+  CollectSymbols(*e, &symbols);
+  std::string names;
+  for (const Expression* s : symbols) names += s->name;
+  EXPECT_EQ(names, "abcdef");
+  EXPECT_EQ(symbols[3]->offset, 14);  // d
+}
+
+TEST(Expression, NonAsciiAndControlCharactersAreNamedWhole) {
+  std::string message;
+  EXPECT_EQ(ErrorOffset("x + \xce\xb9", &message), 4);
+  EXPECT_EQ(message, "unexpected '\xce\xb9' where an operand was expected");
+  EXPECT_EQ(ErrorOffset("x \x07", &message), 2);
+  EXPECT_EQ(message, "unexpected U+0007 after a complete expression");
+  EXPECT_EQ(ErrorOffset("\xff", &message), 0);
+  EXPECT_EQ(message, "unexpected byte 0xFF where an operand was expected");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "bifctl/model/text_model.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -185,7 +186,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadModel{"no states", "[parameters]\nk = 1\n", "1:1", "no [states]"},
         BadModel{"multi-line expression",
                  "[states]\nx = 0\n[equations]\nx = \"\"\"\n1 +\n  2 * unknownthing\"\"\"\n", "6:7",
-                 "unknown symbol 'unknownthing'"}),
+                 "unknown symbol 'unknownthing'"},
+        // The caret through escapes: two \t escapes are two characters of
+        // the expression and four columns of the line.
+        BadModel{"after escapes", "[states]\nx = 0\n[equations]\nx = \"\\t\\t2*y\"\n", "4:12",
+                 "unknown symbol 'y'"},
+        BadModel{"infinite parameter", "[states]\nx = 0\n[parameters]\nk = inf\n", "4:5",
+                 "parameter 'k': inf is not a finite number"},
+        BadModel{"nan initial value", "[states]\nx = { initial = nan }\n", "2:17",
+                 "state 'x': nan is not a finite number"},
+        BadModel{"infinite input", "[states]\nx = 0\n[inputs]\nu = -inf\n", "4:5",
+                 "input 'u': -inf is not a finite number"},
+        BadModel{"non-ASCII bare key", "[states]\n\xce\xb9 = 0\n", "2:1",
+                 "character '\xce\xb9' outside a string or comment"}),
     [](const ::testing::TestParamInfo<BadModel>& info) {
       std::string name;
       for (char c : std::string(info.param.name))
@@ -196,6 +209,65 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(TextModel, MissingFileIsAnInputError) {
   EXPECT_THROW(TextModel::LoadFile("/nonexistent/model.toml"), InputError);
   EXPECT_THROW(LoadModel("no-such-model"), InputError);
+}
+
+TEST(TextModel, ADirectoryIsNamedAsOne) {
+  const std::string dir = ::testing::TempDir();
+  for (auto load : {+[](const std::string& p) { TextModel::LoadFile(p); },
+                    +[](const std::string& p) { LoadModel(p); }}) {
+    try {
+      load(dir);
+      FAIL() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), dir + ": error: is a directory, not a model file");
+    }
+  }
+}
+
+TEST(TextModel, LongChainsOfDefinitionsAndLongSumsLoad) {
+  std::string text = "[states]\nx = 0.5\n[definitions]\n";
+  for (int i = 0; i < 5000; ++i) text += fmt::format("d{} = \"d{} + 1\"\n", i, i + 1);
+  text += "d5000 = \"2*x\"\n[equations]\nx = \"d0 - d2\"\n[outputs]\ny = \"d4000\"\n";
+  const auto model = testing::ModelFromText(text);
+  const double x = 0.5;
+  double f, y;
+  model->Evaluate(&x, nullptr, nullptr, &f);
+  model->EvaluateOutputs(&x, nullptr, nullptr, &y);
+  EXPECT_EQ(f, 2.0);
+  EXPECT_EQ(y, 1000 + 2 * x);
+}
+
+TEST(TextModel, AFiveThousandDefinitionCycleIsShownByItsEnds) {
+  std::string text = "[states]\nx = 0.5\n[definitions]\n";
+  for (int i = 0; i < 5000; ++i) text += fmt::format("d{} = \"d{} + 1\"\n", i, (i + 1) % 5000);
+  try {
+    testing::ModelFromText(text + "[equations]\nx = \"d0\"\n");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.reason(),
+              "definitions form a cycle: d0 -> d1 -> d2 -> d3 -> d4 -> d5 -> ... (4989 more) -> "
+              "d4995 -> d4996 -> d4997 -> d4998 -> d4999 -> d0");
+    EXPECT_EQ(e.where().line, 4);
+    EXPECT_EQ(e.where().column, 1);
+  }
+}
+
+TEST(TextModel, ALongLineIsShownAsAWindowWithTheCaretInPlace) {
+  std::string sum;
+  for (int i = 0; i < 100000; ++i) sum += "x + ";
+  try {
+    testing::ModelFromText("[states]\nx = 0\n[equations]\nx = \"" + sum + "q\"\n");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(e.where().column, 400006);
+    // The first line of the message, then the window and the caret.
+    const std::string excerpt = what.substr(what.find('\n') + 1);
+    EXPECT_LT(excerpt.size(), 300u);
+    const size_t caret = excerpt.rfind('^');
+    const size_t line_end = excerpt.find('\n');
+    EXPECT_EQ(excerpt[caret - (line_end + 1)], 'q');
+  }
 }
 
 }  // namespace

@@ -35,8 +35,10 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   };
 
   // [aircraft]
-  const auto [aircraft, aircraft_at] =
+  const auto aircraft_section =
       section("aircraft", {"name", "description", "form", "units", "interpolation"}, true);
+  const AircraftDocument::Fields& aircraft = aircraft_section.first;
+  const SourceLocation& aircraft_at = aircraft_section.second;
   {
     const std::string system =
         doc.String(doc.Required(aircraft, "aircraft", "units", aircraft_at), "aircraft.units");
@@ -85,8 +87,10 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   const Dimension inertia = Dim(2, 1, 0), force = Dim(1, 1, -2);
 
   // [geometry]
-  const auto [geometry, geometry_at] =
+  const auto geometry_section =
       section("geometry", {"S", "b", "cbar", "xcg_ref", "description"}, true);
+  const AircraftDocument::Fields& geometry = geometry_section.first;
+  const SourceLocation& geometry_at = geometry_section.second;
   d->wing_area = doc.Quantity(doc.Required(geometry, "geometry", "S", geometry_at), "geometry.S",
                               Dim(2, 0, 0));
   d->span =
@@ -103,8 +107,10 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   }
 
   // [mass]
-  const auto [mass, mass_at] =
+  const auto mass_section =
       section("mass", {"mass", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz", "xcg"}, true);
+  const AircraftDocument::Fields& mass = mass_section.first;
+  const SourceLocation& mass_at = mass_section.second;
   auto mass_value = [&](const char* key, const Dimension& dim, bool required) {
     const toml::node* node = doc.Find(mass, key);
     if (!node) {
@@ -131,8 +137,9 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
                                            : d->reference_cg.value_or(0.0);
 
   // [environment]
-  const auto [environment, environment_at] =
-      section("environment", {"atmosphere", "gravity"}, true);
+  const auto environment_section = section("environment", {"atmosphere", "gravity"}, true);
+  const AircraftDocument::Fields& environment = environment_section.first;
+  const SourceLocation& environment_at = environment_section.second;
   {
     const toml::node& a = doc.Required(environment, "environment", "atmosphere", environment_at);
     const std::string text = doc.String(a, "environment.atmosphere");
@@ -155,7 +162,9 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   }
 
   // [controls]: parameters (and increments d_NAME as inputs).
-  const auto [controls, controls_at] = section("controls", {}, true);
+  const auto controls_section = section("controls", {}, true);
+  const AircraftDocument::Fields& controls = controls_section.first;
+  const SourceLocation& controls_at = controls_section.second;
   std::vector<Symbol> control_symbols;
   std::vector<Unit> control_units;
   for (const auto& [name, node] : controls) {
@@ -212,11 +221,13 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   }
 
   // [engine] (the power variable exists with the Stevens & Lewis engine).
-  const auto [engine, engine_at] =
+  const auto engine_section =
       section("engine",
               {"type", "throttle", "idle", "military", "maximum", "gearing", "thrust",
                "angular_momentum", "thrust_pitch", "thrust_yaw", "nozzle_arm", "description"},
               false);
+  const AircraftDocument::Fields& engine = engine_section.first;
+  const SourceLocation& engine_at = engine_section.second;
   double engine_momentum = 0, thrust_pitch = 0, thrust_yaw = 0, nozzle_arm = 0;
   if (!engine.empty()) {
     const toml::node& type_node = doc.Required(engine, "engine", "type", engine_at);
@@ -282,8 +293,8 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   }
 
   // [variables]: expressions of the variables above (and of earlier ones).
-  const auto [user_variables, variables_at] = section("variables", {}, false);
-  (void)variables_at;
+  const auto user_variables_section = section("variables", {}, false);
+  const AircraftDocument::Fields& user_variables = user_variables_section.first;
   d->variable_count = compiler.LoadVariables(user_variables, kBaseVariableCount + d->control_count);
 
   // [tables]
@@ -311,8 +322,9 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   }
 
   // [aerodynamics]
-  const auto [aerodynamics, aerodynamics_at] = section(
+  const auto aerodynamics_section = section(
       "aerodynamics", std::vector<std::string>(kCoefficientNames, kCoefficientNames + 6), true);
+  const AircraftDocument::Fields& aerodynamics = aerodynamics_section.first;
   for (int c = 0; c < kCoefficientCount; ++c) {
     if (const toml::node* node = doc.Find(aerodynamics, kCoefficientNames[c])) {
       d->coefficients[c] = compiler.LoadTerms(
@@ -322,8 +334,10 @@ void LoadAircraftDefinition(const std::string& text, const std::string& file,
   d->tape = compiler.Finish();
 
   // [initial]: the default state (V is needed: the equations divide by it).
-  const auto [initial, initial_at] = section(
+  const auto initial_section = section(
       "initial", {"V", "alpha", "beta", "phi", "theta", "p", "q", "r", "altitude", "power"}, true);
+  const AircraftDocument::Fields& initial = initial_section.first;
+  const SourceLocation& initial_at = initial_section.second;
   auto initial_value = [&](const char* key, const Dimension& dim) {
     const toml::node* node = doc.Find(initial, key);
     return node ? doc.Quantity(*node, fmt::format("initial.{}", key), dim) : 0.0;

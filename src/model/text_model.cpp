@@ -337,8 +337,9 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
       }
       std::string text;
       auto e = ReadExpression(*node, fmt::format("equation for '{}'", name), &text);
+      const toml::node* where = node;  // a structured binding is not captured before clang 16
       equation_slot[*index] =
-          builder.Compile(*e, [&](const Expression& s) { return resolve(s, *node); });
+          builder.Compile(*e, [&](const Expression& s) { return resolve(s, *where); });
       source->equations[*index] = text;
     }
   }

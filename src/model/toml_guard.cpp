@@ -35,6 +35,12 @@ class Scanner {
     size_t i = text_.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;  // a byte-order mark
     while (i < text_.size()) {
       const char c = text_[i];
+      if (c == '\n') {
+        line_start_ = true;
+      } else if (c != ' ' && c != '\t' && c != '\r' && c != '#') {
+        // The first character of a statement decides whether it is a header.
+        if (!(c == '[' && line_start_)) line_start_ = false;
+      }
       if (c == '#') {
         i = Comment(i);
       } else if (c == '"' || c == '\'') {
@@ -65,6 +71,7 @@ class Scanner {
       } else {
         parts_ = 0;
         after_dot_ = in_part_ = false;
+        if (c == '[' && depth_ == 0 && line_start_) TableHeader(i);
         if (c == '[' || c == '{') {
           if (++depth_ > kMaxTomlNesting) {
             Fail(i, fmt::format("arrays and inline tables nest deeper than {} levels",
@@ -95,6 +102,25 @@ class Scanner {
       }
     }
     return lo;
+  }
+
+  // A table header [name] or [[name]] opens at byte i (at the start of a
+  // statement): its name must start with a key character or a quote
+  // (toml++ 3.3.0 asserts that it does, and assumes it in a release build).
+  void TableHeader(size_t i) {
+    size_t k = i + 1;
+    if (k < text_.size() && text_[k] == '[') ++k;
+    while (k < text_.size() && (text_[k] == ' ' || text_[k] == '\t')) ++k;
+    // A non-ASCII character is reported as such by the scan that follows.
+    if (k < text_.size() && (IsBareKeyCharacter(text_[k]) || text_[k] == '"' || text_[k] == '\'' ||
+                             static_cast<unsigned char>(text_[k]) >= 0x80)) {
+      line_start_ = false;
+      return;
+    }
+    Fail(k,
+         k < text_.size() && text_[k] != '\n' && text_[k] != '\r'
+             ? fmt::format("a table header needs a name ([name] or [[name]]), not '{}'", text_[k])
+             : std::string("a table header needs a name ([name] or [[name]])"));
   }
 
   // A key part (bare or quoted) starts at byte i: it continues a dotted key
@@ -182,6 +208,7 @@ class Scanner {
   int parts_ = 0;
   bool after_dot_ = false;
   bool in_part_ = false;
+  bool line_start_ = true;  // only whitespace (or nothing) since the line began
 };
 
 }  // namespace

@@ -1,0 +1,48 @@
+# Fuzz targets (docs/fuzzing.md): the model-file parser, the aircraft-file
+# parser and the expression parser with the tape compiler, built with
+# clang's libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer. A
+# project of its own (the main build uses GCC):
+#   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++
+#   cmake --build build-fuzz -j2
+# fuzz/run.sh configures, builds and runs them for a bounded time.
+cmake_minimum_required(VERSION 3.25)
+project(bifctl_fuzz LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "the fuzz targets need clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(fmt REQUIRED)
+
+set(BIFCTL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# The parsers and what they need; the F-16 data are left out (an empty
+# table list: the built-in F-16 models are not fuzzed).
+set(FUZZ_SOURCES
+  model/errors.cpp model/expression.cpp model/input_file.cpp model/model.cpp
+  model/source_text.cpp model/tape.cpp model/text_model.cpp model/toml_guard.cpp
+  model/values.cpp
+  aircraft/aircraft_build_ups.cpp aircraft/aircraft_document.cpp aircraft/aircraft_file.cpp
+  aircraft/aircraft_loader.cpp aircraft/csv_grid.cpp aircraft/f16.cpp
+  aircraft/mass_properties.cpp aircraft/table.cpp aircraft/units.cpp)
+list(TRANSFORM FUZZ_SOURCES PREPEND ${BIFCTL_ROOT}/src/)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/f16_data.inc "")
+
+set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+add_library(fuzz_bifctl STATIC ${FUZZ_SOURCES})
+target_include_directories(fuzz_bifctl PUBLIC ${BIFCTL_ROOT}/include
+                           PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(fuzz_bifctl PUBLIC Eigen3::Eigen fmt::fmt-header-only)
+target_compile_definitions(fuzz_bifctl PRIVATE TOML_HEADER_ONLY=1)
+target_compile_options(fuzz_bifctl PUBLIC -O1 -g ${SANITIZERS} -fsanitize=fuzzer-no-link)
+target_link_options(fuzz_bifctl PUBLIC ${SANITIZERS})
+
+foreach(target model_file aircraft_file expression)
+  add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
+  target_link_libraries(${target}_fuzzer PRIVATE fuzz_bifctl)
+  target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+endforeach()

@@ -1,0 +1,113 @@
+// The scan before toml++: what it refuses (with the place) and what it lets
+// through to toml++.
+#include "bifctl/model/toml_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_limits.hpp"
+
+namespace bifctl {
+namespace {
+
+// The message of the error for `text`, or "" when the scan accepts it.
+std::string ErrorOf(const std::string& text) {
+  try {
+    CheckTomlText(SourceText(text), "t.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TomlGuard, AcceptsWhatTomlAllows) {
+  EXPECT_EQ(ErrorOf("a = \"\xce\xb9\" # \xce\xb9 in a comment\n"), "");
+  EXPECT_EQ(ErrorOf("\"\xce\xb9\" = 1\n"), "");  // a quoted key
+  EXPECT_EQ(ErrorOf("\xef\xbb\xbf"
+                    "a = 1\n"),
+            "");                                                      // a byte-order mark
+  EXPECT_EQ(ErrorOf("a = \"\"\"\n[[[{{{ \"\n\xce\xb9\"\"\"\n"), "");  // brackets in a string
+  EXPECT_EQ(ErrorOf("a = '''x''''\n"), "");  // a quote before the closing '''
+  std::string parts = "k";
+  for (int i = 1; i < kMaxTomlKeyParts; ++i) parts += " . \"k\"";
+  EXPECT_EQ(ErrorOf(parts + " = 1\n"), "");
+  EXPECT_EQ(ErrorOf("a = " + std::string(kMaxTomlNesting, '[') + std::string(kMaxTomlNesting, ']') +
+                    "\n"),
+            "");
+  EXPECT_EQ(ErrorOf("x = 1.5e3\ny = 1979-05-27T07:32:00.5\n"), "");
+}
+
+TEST(TomlGuard, RefusesNonAsciiOutsideStringsAndComments) {
+  // The two bytes of iota as a bare key: toml++ 3.3.0 would reach an
+  // unreachable branch of its Unicode tables.
+  EXPECT_NE(ErrorOf("\xce\xb9 = 1\n")
+                .find("t.toml:1:1: error: character '\xce\xb9' outside a "
+                      "string or comment"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = 1\nb = [1,\xc2\xa0 2]\n").find("t.toml:2:8:"), std::string::npos);
+}
+
+TEST(TomlGuard, RefusesInvalidUtf8Anywhere) {
+  EXPECT_NE(ErrorOf("a = 1 # \xff\n").find("t.toml:1:9: error: invalid UTF-8 (byte 0xFF)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = \"x\xc3\"\n").find("t.toml:1:7: error: invalid UTF-8 (byte 0xC3)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = '''\n\xed\xa0\x80'''\n").find("t.toml:2:1:"), std::string::npos);
+}
+
+TEST(TomlGuard, RefusesDeepKeysAndNesting) {
+  std::string key = "a";
+  for (int i = 0; i < 300000; ++i) key += ".a";
+  EXPECT_NE(ErrorOf(key + " = 1\n").find("t.toml:1:65: error: a dotted key has more than 32 parts"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[" + key.substr(0, 101) + "]\n").find("t.toml:1:66:"), std::string::npos);
+  EXPECT_NE(ErrorOf("a = " + std::string(1000, '{'))
+                .find("t.toml:1:37: error: arrays and inline "
+                      "tables nest deeper than 32 levels"),
+            std::string::npos);
+}
+
+TEST(TomlGuard, RefusesStringsTheLineEnds) {
+  EXPECT_NE(ErrorOf("a = \"abc\nb = 1\n")
+                .find("t.toml:1:5: error: the string is not closed on "
+                      "its line"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = \"abc\\\"\n").find("t.toml:1:5:"), std::string::npos);  // \" escaped
+  EXPECT_NE(ErrorOf("a = 'abc\n").find("t.toml:1:5: error: the literal string is not closed"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = \"\"\"abc\n")
+                .find("t.toml:1:5: error: the multi-line string is never "
+                      "closed"),
+            std::string::npos);
+}
+
+TEST(TomlGuard, RefusesTableHeadersWithoutAName) {
+  // toml++ 3.3.0 asserts that a header's name starts with a key character
+  // or a quote (and assumes it in a release build): found by fuzzing.
+  EXPECT_NE(ErrorOf("a = 1\n[=\n")
+                .find("t.toml:2:2: error: a table header needs a name ([name] "
+                      "or [[name]]), not '='"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("  [[ .a]]\n").find("t.toml:1:6:"), std::string::npos);
+  EXPECT_NE(ErrorOf("[").find("t.toml:1:2:"), std::string::npos);
+  // An array that starts a line inside an array is no header.
+  EXPECT_EQ(ErrorOf("a = [\n  [1, 2],\n]\n"), "");
+  EXPECT_EQ(ErrorOf("[ 'quoted' ]\n[[\"b\".c]]\n"), "");
+}
+
+TEST(TomlGuard, RefusesBigFilesAndLines) {
+  EXPECT_NE(ErrorOf(std::string(kMaxInputFileBytes + 1, '#'))
+                .find("t.toml: error: the file is "
+                      "larger than 4 MiB"),
+            std::string::npos);
+  const std::string long_line = "# " + std::string(kMaxLineBytes, 'c') + "\n";
+  EXPECT_NE(ErrorOf("a = 1\n" + long_line)
+                .find("t.toml:2:1048577: error: line 2 is 1048578 "
+                      "bytes long"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace bifctl
