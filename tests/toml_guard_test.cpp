@@ -97,6 +97,16 @@ TEST(TomlGuard, RefusesTableHeadersWithoutAName) {
   EXPECT_EQ(ErrorOf("[ 'quoted' ]\n[[\"b\".c]]\n"), "");
 }
 
+TEST(TomlGuard, RefusesBracketsThatCloseTheWrongKind) {
+  // toml++ 3.3.0 asserts on a '}' where an array expects a value: found by
+  // fuzzing ("a=[}").
+  EXPECT_NE(ErrorOf("a=[}").find("t.toml:1:4: error: '}' where the '[' of line 1, column 3 needs "
+                                 "its ']'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = {b = [1,\n}]}").find("t.toml:2:1:"), std::string::npos);
+  EXPECT_EQ(ErrorOf("a = [{b = [1]}, {c = {d = 2}}]\n[t]\n[[u]]\n"), "");
+}
+
 TEST(TomlGuard, RefusesBigFilesAndLines) {
   EXPECT_NE(ErrorOf(std::string(kMaxInputFileBytes + 1, '#'))
                 .find("t.toml: error: the file is "

@@ -12,6 +12,7 @@
 #include "bifctl/io/cycle_text.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_file.hpp"
 
 namespace bifctl {
 
@@ -171,8 +172,7 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
 CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std::string& path,
                                         const CycleArgs& args, double from, double to) {
   const ModelInfo& info = s.model->info();
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("--orbit {}: cannot read the file", path));
+  std::istringstream in(ReadInputFile(path, "orbit file"));
   std::string line;
   std::vector<std::string> header;
   int line_number = 0;

@@ -17,6 +17,7 @@
 #include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_file.hpp"
 #include "bifctl/model/values.hpp"
 #include "bifctl/simulate/ensemble.hpp"
 
@@ -33,8 +34,7 @@ struct EnsembleTable {
 };
 
 EnsembleTable ReadEnsemble(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "cannot open the ensemble file");
+  std::istringstream in(ReadInputFile(path, "ensemble file"));
   EnsembleTable table;
   std::string line;
   int number = 0;

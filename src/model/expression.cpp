@@ -219,7 +219,7 @@ class Parser {
         const int arity = FunctionArity(e->name);
         if (arity < 0) {
           throw ExpressionError(e->offset, static_cast<int>(e->name.size()),
-                                fmt::format("unknown function '{}'", e->name));
+                                fmt::format("unknown function '{}'", Abbreviate(e->name)));
         }
         const Level level(this, start);
         ++pos_;

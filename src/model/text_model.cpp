@@ -67,7 +67,7 @@ class Loader {
   const toml::table* Section(const toml::table& root, const char* name) const {
     const toml::node* node = root.get(name);
     if (!node) return nullptr;
-    if (!node->is_table()) Fail(At(*node), fmt::format("[{}] must be a table", name));
+    if (!node->is_table()) Fail(At(*node), fmt::format("[{}] must be a table", Abbreviate(name)));
     return node->as_table();
   }
 
@@ -76,16 +76,16 @@ class Loader {
     if (!IsIdentifier(name)) {
       Fail(where, fmt::format("{} name '{}' is not an identifier (letters, "
                               "digits, '_', starting with a letter)",
-                              kind, name));
+                              kind, Abbreviate(name)));
     }
     if (IsReservedName(name)) {
       Fail(where, fmt::format("{} name '{}' is reserved (a function or "
                               "constant of the expression language)",
-                              kind, name));
+                              kind, Abbreviate(name)));
     }
     if (auto it = kinds_.find(name); it != kinds_.end()) {
-      Fail(where, fmt::format("duplicate name '{}': already a {} (line {})", name, it->second.first,
-                              it->second.second));
+      Fail(where, fmt::format("duplicate name '{}': already a {} (line {})", Abbreviate(name),
+                              it->second.first, it->second.second));
     }
     kinds_[name] = {kind, where.line};
   }
@@ -120,7 +120,7 @@ double Loader::ReadNumber(const toml::node& node, const std::string& what) const
     if (auto v = ParseValue(*s)) return *v;
     Fail(At(node), fmt::format("{}: '{}' is not a number (examples: 0.25, "
                                "-1e-3, \"15deg\")",
-                               what, *s));
+                               what, Abbreviate(*s)));
   }
   Fail(At(node), fmt::format("{}: expected a number, got a {}", what,
                              toml::impl::node_type_friendly_names[static_cast<int>(node.type())]));
@@ -132,28 +132,30 @@ Symbol Loader::ReadSymbol(const std::string& name, const toml::node& node, const
   Symbol symbol;
   symbol.name = name;
   if (!node.is_table()) {
-    symbol.value = ReadNumber(node, fmt::format("{} '{}'", kind, name));
+    symbol.value = ReadNumber(node, fmt::format("{} '{}'", kind, Abbreviate(name)));
     return symbol;
   }
   bool has_value = false;
   for (const auto& [key, field] : Ordered(*node.as_table())) {
     if (key == value_key) {
-      symbol.value = ReadNumber(*field, fmt::format("{} '{}'", kind, name));
+      symbol.value = ReadNumber(*field, fmt::format("{} '{}'", kind, Abbreviate(name)));
       has_value = true;
     } else if (key == "unit" || key == "description") {
       auto s = field->value<std::string>();
-      if (!s) Fail(At(*field), fmt::format("{} '{}': {} must be a string", kind, name, key));
+      if (!s)
+        Fail(At(*field),
+             fmt::format("{} '{}': {} must be a string", kind, Abbreviate(name), Abbreviate(key)));
       (key == "unit" ? symbol.unit : symbol.description) = *s;
     } else {
       Fail(KeyOf(*field),
            fmt::format("{} '{}': unknown field '{}' (known: {}, unit, "
                        "description)",
-                       kind, name, key, value_key),
+                       kind, Abbreviate(name), Abbreviate(key), value_key),
            static_cast<int>(key.size()));
     }
   }
   if (value_required && !has_value) {
-    Fail(At(node), fmt::format("{} '{}' has no {}", kind, name, value_key));
+    Fail(At(node), fmt::format("{} '{}' has no {}", kind, Abbreviate(name), value_key));
   }
   return symbol;
 }
@@ -190,7 +192,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
       Fail(KeyOf(*node),
            fmt::format("unknown section '{}' (known: model, states, "
                        "parameters, inputs, definitions, equations, outputs)",
-                       key),
+                       Abbreviate(key)),
            static_cast<int>(key.size()));
     }
   }
@@ -202,9 +204,9 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
       if ((key != "name" && key != "description")) {
         Fail(KeyOf(*node), fmt::format("[model]: unknown field '{}' (known: name, "
                                        "description)",
-                                       key));
+                                       Abbreviate(key)));
       }
-      if (!s) Fail(At(*node), fmt::format("[model] {} must be a string", key));
+      if (!s) Fail(At(*node), fmt::format("[model] {} must be a string", Abbreviate(key)));
       (key == "name" ? info->name : info->description) = *s;
     }
   }
@@ -243,7 +245,8 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
     for (const auto& [name, node] : Ordered(*t)) {
       CheckName(name, *node, "definition");
       Definition d{name, node, nullptr, ""};
-      d.expression = ReadExpression(*node, fmt::format("definition '{}'", name), &d.text);
+      d.expression =
+          ReadExpression(*node, fmt::format("definition '{}'", Abbreviate(name)), &d.text);
       source->definitions.push_back({name, d.text, "", ""});
       definition_index[name] = definitions.size();
       definitions.push_back(std::move(d));
@@ -308,7 +311,7 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
     FailInString(
         node, symbol.offset, name.size(),
         fmt::format(
-            "unknown symbol '{}'{}", name,
+            "unknown symbol '{}'{}", Abbreviate(name),
             suggestion.empty() ? std::string() : fmt::format(" (did you mean '{}'?)", suggestion)));
   };
   for (size_t i = 0; i < definitions.size(); ++i) {
@@ -332,11 +335,11 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
     for (const auto& [name, node] : Ordered(*equations)) {
       auto index = info->FindState(name);
       if (!index) {
-        Fail(KeyOf(*node), fmt::format("equation for '{}', which is not a state", name),
+        Fail(KeyOf(*node), fmt::format("equation for '{}', which is not a state", Abbreviate(name)),
              static_cast<int>(name.size()));
       }
       std::string text;
-      auto e = ReadExpression(*node, fmt::format("equation for '{}'", name), &text);
+      auto e = ReadExpression(*node, fmt::format("equation for '{}'", Abbreviate(name)), &text);
       const toml::node* where = node;  // a structured binding is not captured before clang 16
       equation_slot[*index] =
           builder.Compile(*e, [&](const Expression& s) { return resolve(s, *where); });
@@ -347,7 +350,8 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
     if (equation_slot[i] < 0) {
       const toml::node* state = states->get(info->states[i].name);
       Fail(KeyOf(*state),
-           fmt::format("state '{}' has no equation in [equations]", info->states[i].name),
+           fmt::format("state '{}' has no equation in [equations]",
+                       Abbreviate(info->states[i].name)),
            static_cast<int>(info->states[i].name.size()));
     }
     builder.AddResult(equation_slot[i]);
@@ -368,19 +372,23 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
             expression_node = field;
           } else if (key == "unit" || key == "description") {
             auto s = field->value<std::string>();
-            if (!s) Fail(At(*field), fmt::format("output '{}': {} must be a string", name, key));
+            if (!s)
+              Fail(At(*field), fmt::format("output '{}': {} must be a string", Abbreviate(name),
+                                           Abbreviate(key)));
             (key == "unit" ? symbol.unit : symbol.description) = *s;
           } else {
             Fail(KeyOf(*field), fmt::format("output '{}': unknown field '{}' "
                                             "(known: expression, unit, "
                                             "description)",
-                                            name, key));
+                                            Abbreviate(name), Abbreviate(key)));
           }
         }
-        if (!expression_node) Fail(At(*node), fmt::format("output '{}' has no expression", name));
+        if (!expression_node)
+          Fail(At(*node), fmt::format("output '{}' has no expression", Abbreviate(name)));
       }
       std::string text;
-      auto e = ReadExpression(*expression_node, fmt::format("output '{}'", name), &text);
+      auto e =
+          ReadExpression(*expression_node, fmt::format("output '{}'", Abbreviate(name)), &text);
       // Definitions are compiled again into this program as needed (the
       // first compilation found any cycle).
       std::map<size_t, int32_t> local_definitions;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <vector>
+
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_limits.hpp"
 
@@ -71,14 +73,27 @@ class Scanner {
       } else {
         parts_ = 0;
         after_dot_ = in_part_ = false;
-        if (c == '[' && depth_ == 0 && line_start_) TableHeader(i);
+        if (c == '[' && open_.empty() && line_start_) TableHeader(i);
         if (c == '[' || c == '{') {
-          if (++depth_ > kMaxTomlNesting) {
+          open_.push_back(i);
+          if (static_cast<int>(open_.size()) > kMaxTomlNesting) {
             Fail(i, fmt::format("arrays and inline tables nest deeper than {} levels",
                                 kMaxTomlNesting));
           }
-        } else if ((c == ']' || c == '}') && depth_ > 0) {
-          --depth_;
+        } else if ((c == ']' || c == '}') && !open_.empty()) {
+          // toml++ 3.3.0 asserts that a '}' does not stand where an array
+          // expects a value (found by fuzzing): a bracket must close its
+          // own kind.
+          const size_t opened = open_.back();
+          const char expected = text_[opened] == '[' ? ']' : '}';
+          if (c != expected) {
+            const int line = LineOf(opened);
+            Fail(i, fmt::format("'{}' where the '{}' of line {}, column {} needs its '{}'", c,
+                                text_[opened], line,
+                                ColumnOfByte(source_.Line(line), opened - source_.LineStart(line)),
+                                expected));
+          }
+          open_.pop_back();
         }
         ++i;
       }
@@ -204,7 +219,7 @@ class Scanner {
   const SourceText& source_;
   const std::string& text_;
   const std::string& file_;
-  int depth_ = 0;
+  std::vector<size_t> open_;  // the open [ and { (offsets), innermost last
   int parts_ = 0;
   bool after_dot_ = false;
   bool in_part_ = false;

@@ -87,7 +87,7 @@ ModelExpression ModelExpression::Build(const std::string& full_text, std::unique
     std::string states;
     for (const auto& c : info.states) states += (states.empty() ? "" : ", ") + c.name;
     ThrowAtText(what,
-                fmt::format("unknown symbol '{}'{} (states: {}{})", name,
+                fmt::format("unknown symbol '{}'{} (states: {}{})", Abbreviate(name),
                             best.empty() ? "" : fmt::format(", did you mean '{}'?", best), states,
                             allowed.parameters ? "; or a parameter" : ""),
                 full_text, s.offset, name.size());

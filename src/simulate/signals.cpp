@@ -3,11 +3,12 @@
 #include <fmt/format.h>
 
 #include <cctype>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_file.hpp"
+#include "bifctl/model/source_text.hpp"
 #include "bifctl/model/values.hpp"
 
 namespace bifctl {
@@ -87,8 +88,7 @@ std::vector<double> Signal::Breakpoints() const {
 }
 
 TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "cannot open the time series file");
+  std::istringstream in(ReadInputFile(path, "time series file"));
   std::string line;
   int line_number = 0;
   std::vector<std::string> header;
@@ -122,12 +122,18 @@ TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column)
     if (cells.size() != header.size())
       throw InputError({path, line_number, 0},
                        fmt::format("{} values, the header has {}", cells.size(), header.size()),
-                       line);
+                       Abbreviate(line, 120));
     const auto t = ParseValue(cells[0]);
     const auto v = ParseValue(cells[value_column]);
-    if (!t || !v) throw InputError({path, line_number, 0}, "not a number", line);
+    if (!t || !v) {
+      throw InputError({path, line_number, 0},
+                       fmt::format("'{}' is not a finite number",
+                                   Abbreviate(Trim(t ? cells[value_column] : cells[0]))),
+                       Abbreviate(line, 120));
+    }
     if (!series.times.empty() && *t <= series.times.back())
-      throw InputError({path, line_number, 0}, "times must increase strictly", line);
+      throw InputError({path, line_number, 0}, "times must increase strictly",
+                       Abbreviate(line, 120));
     series.times.push_back(*t);
     series.values.push_back(*v);
   }
