@@ -266,9 +266,40 @@ TEST(AircraftFileErrors, TheMinimalFileLoads) {
 }
 
 TEST(AircraftFileErrors, SyntaxError) {
-  const std::string e = ErrorOf(Replace(kMinimal, "b = \"30 ft\"", "b = \"30 ft"));
-  EXPECT_NE(e.find("bad.aircraft.toml:12:"), std::string::npos) << e;
+  const std::string e = ErrorOf(Replace(kMinimal, "b = \"30 ft\"", "b = = \"30 ft\""));
+  EXPECT_NE(e.find("bad.aircraft.toml:12:5:"), std::string::npos) << e;
   EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+  // A string its line ends is named as such (the scan before toml++).
+  const std::string open = ErrorOf(Replace(kMinimal, "b = \"30 ft\"", "b = \"30 ft"));
+  EXPECT_NE(open.find("bad.aircraft.toml:12:5: error: the string is not closed on its line"),
+            std::string::npos)
+      << open;
+}
+
+TEST(AircraftFileErrors, PhysicallyImpossibleValues) {
+  const std::string mass = ErrorOf(Replace(kMinimal, "\"600 slug\"", "\"-600 slug\""));
+  EXPECT_NE(mass.find("bad.aircraft.toml:6:8: error: mass.mass: must be positive, got -600"),
+            std::string::npos)
+      << mass;
+  const std::string ixx = ErrorOf(Replace(kMinimal, "\"9000 slug*ft^2\"", "\"0 slug*ft^2\""));
+  EXPECT_NE(ixx.find("bad.aircraft.toml:7:7: error: mass: Ixx = 0 slug ft^2: a moment of inertia "
+                     "must be positive"),
+            std::string::npos)
+      << ixx;
+  const std::string triangle =
+      ErrorOf(Replace(kMinimal, "\"58000 slug*ft^2\"", "\"60000 slug*ft^2\""));
+  EXPECT_NE(triangle.find("bad.aircraft.toml:9:7: error: mass: no rigid body has these moments"),
+            std::string::npos)
+      << triangle;
+  const std::string nan = ErrorOf(Replace(kMinimal, "\"600 slug\"", "\"nan slug\""));
+  EXPECT_NE(nan.find("mass.mass: 'nan' is not a finite number"), std::string::npos) << nan;
+  const std::string area = ErrorOf(Replace(kMinimal, "\"300 ft^2\"", "\"0 ft^2\""));
+  EXPECT_NE(area.find("geometry.S: must be positive, got 0"), std::string::npos) << area;
+  const std::string speed = ErrorOf(Replace(kMinimal, "\"500 ft/s\"", "\"0 kt\""));
+  EXPECT_NE(speed.find("initial.V: must be positive"), std::string::npos) << speed;
+  const std::string value = ErrorOf(Replace(kMinimal, "[0.1, 0.2, 0.3]", "[0.1, inf, 0.3]"));
+  EXPECT_NE(value.find("tables.T.values[1]: inf is not a finite number"), std::string::npos)
+      << value;
 }
 
 TEST(AircraftFileErrors, MissingRequiredField) {

@@ -396,6 +396,12 @@ std::vector<Term> BuildUpCompiler::LoadTerms(const toml::node& node, const std::
         doc_.Fail(doc_.At(*polynomial),
                   fmt::format("{}.coefficients: at least one coefficient", poly_path));
       }
+      // Powers up to 63 are products (exact, defined for negative values).
+      if (c.size() > 64) {
+        doc_.Fail(doc_.At(*polynomial),
+                  fmt::format("{}.coefficients: {} coefficients, at most 64 (degree 63)", poly_path,
+                              c.size()));
+      }
       // c0 + c1 x + c2 x^2 ... as an expression of the program.
       std::string text;
       for (size_t i = 0; i < c.size(); ++i) {

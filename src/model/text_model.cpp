@@ -7,6 +7,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/gradient.hpp"
@@ -263,12 +264,24 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   std::vector<size_t> chain;  // definitions being compiled, outermost first
   std::vector<SymbolResolver> definition_resolvers;
 
+  // States, parameters and inputs by name (a model may have tens of
+  // thousands, each used many times).
+  std::unordered_map<std::string, std::pair<SymbolRef::Kind, int>> symbol_index;
+  for (const auto& [symbols, kind] :
+       {std::pair{&info->states, SymbolRef::Kind::kState},
+        std::pair{&info->parameters, SymbolRef::Kind::kParameter},
+        std::pair{&info->inputs, SymbolRef::Kind::kInput}}) {
+    for (size_t i = 0; i < symbols->size(); ++i) {
+      symbol_index.emplace((*symbols)[i].name, std::pair{kind, static_cast<int>(i)});
+    }
+  }
+
   // Resolves a symbol in the expression held by `node`.
   auto resolve = [&](const Expression& symbol, const toml::node& node) -> SymbolRef {
     const std::string& name = symbol.name;
-    if (auto i = info->FindState(name)) return {SymbolRef::Kind::kState, *i};
-    if (auto i = info->FindParameter(name)) return {SymbolRef::Kind::kParameter, *i};
-    if (auto i = info->FindInput(name)) return {SymbolRef::Kind::kInput, *i};
+    if (auto it = symbol_index.find(name); it != symbol_index.end()) {
+      return {it->second.first, it->second.second};
+    }
     if (auto it = definition_index.find(name); it != definition_index.end()) {
       const size_t i = it->second;
       if (progress[i] == Progress::kDone) return {SymbolRef::Kind::kSlot, definition_slot[i]};
@@ -333,7 +346,11 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   source->equations.assign(info->states.size(), "");
   if (equations) {
     for (const auto& [name, node] : Ordered(*equations)) {
-      auto index = info->FindState(name);
+      const auto found = symbol_index.find(name);
+      const std::optional<int> index =
+          found != symbol_index.end() && found->second.first == SymbolRef::Kind::kState
+              ? std::optional<int>(found->second.second)
+              : std::nullopt;
       if (!index) {
         Fail(KeyOf(*node), fmt::format("equation for '{}', which is not a state", Abbreviate(name)),
              static_cast<int>(name.size()));
