@@ -33,11 +33,14 @@ list(TRANSFORM FUZZ_SOURCES PREPEND ${BIFCTL_ROOT}/src/)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/f16_data.inc "")
 
 set(SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-add_library(fuzz_bifctl STATIC ${FUZZ_SOURCES})
+# toml++ compiled once (toml_implementation.cpp) and fmt from its shared
+# library: the build takes half the time of header-only (the main build
+# uses both header-only to link bifctl statically).
+add_library(fuzz_bifctl STATIC ${FUZZ_SOURCES} toml_implementation.cpp)
 target_include_directories(fuzz_bifctl PUBLIC ${BIFCTL_ROOT}/include
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(fuzz_bifctl PUBLIC Eigen3::Eigen fmt::fmt-header-only)
-target_compile_definitions(fuzz_bifctl PRIVATE TOML_HEADER_ONLY=1)
+target_link_libraries(fuzz_bifctl PUBLIC Eigen3::Eigen fmt::fmt)
+target_compile_definitions(fuzz_bifctl PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(fuzz_bifctl PUBLIC -O1 -g ${SANITIZERS} -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_bifctl PUBLIC ${SANITIZERS})
 
