@@ -49,6 +49,23 @@ TEST(TomlGuard, RefusesNonAsciiOutsideStringsAndComments) {
   EXPECT_NE(ErrorOf("a = 1\nb = [1,\xc2\xa0 2]\n").find("t.toml:2:8:"), std::string::npos);
 }
 
+TEST(TomlGuard, AQuoteInsideABareValueOpensNoString) {
+  // toml++ reads 0)"s0... as one value token and looks at the iota after
+  // the quote as outside a string (its unreachable branch): found by
+  // fuzzing.
+  EXPECT_NE(ErrorOf("Z= 0)\"s0\xce\xb9)\"sU")
+                .find("t.toml:1:9: error: character '\xce\xb9' "
+                      "outside a string or comment"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = 1.\"\xce\xb9\"\n").find("t.toml:1:8:"), std::string::npos);
+  // Quotes that open strings: values, array items, quoted and dotted keys.
+  EXPECT_EQ(
+      ErrorOf(
+          "a = \"\xce\xb9\"\nb = [\"\xce\xb9\",'\xce\xb9']\nc.\"\xce\xb9\" = { \"\xce\xb9\" = 1 }\n"
+          "[\"\xce\xb9\".'\xce\xb9']\n[[ d . \"\xce\xb9\" ]]\n"),
+      "");
+}
+
 TEST(TomlGuard, RefusesInvalidUtf8Anywhere) {
   EXPECT_NE(ErrorOf("a = 1 # \xff\n").find("t.toml:1:9: error: invalid UTF-8 (byte 0xFF)"),
             std::string::npos);

@@ -39,13 +39,15 @@ class Scanner {
       const char c = text_[i];
       if (c == '\n') {
         line_start_ = true;
+        if (open_.empty()) in_key_ = true;
       } else if (c != ' ' && c != '\t' && c != '\r' && c != '#') {
         // The first character of a statement decides whether it is a header.
         if (!(c == '[' && line_start_)) line_start_ = false;
       }
+      if (c == '=') in_key_ = false;
       if (c == '#') {
         i = Comment(i);
-      } else if (c == '"' || c == '\'') {
+      } else if ((c == '"' || c == '\'') && OpensString(i)) {
         const bool multi = text_.compare(i, 3, std::string(3, c)) == 0;
         const size_t end = multi ? MultiLineString(i) : String(i);
         EndPart(multi);
@@ -73,8 +75,12 @@ class Scanner {
       } else {
         parts_ = 0;
         after_dot_ = in_part_ = false;
-        if (c == '[' && open_.empty() && line_start_) TableHeader(i);
+        const bool header = c == '[' && open_.empty() && line_start_;
+        if (header) TableHeader(i);
         if (c == '[' || c == '{') {
+          // A header and an inline table hold keys, an array values.
+          in_key_ = header || c == '{' ||
+                    (c == '[' && !open_.empty() && in_key_ && text_[open_.back()] == '[');
           open_.push_back(i);
           if (static_cast<int>(open_.size()) > kMaxTomlNesting) {
             Fail(i, fmt::format("arrays and inline tables nest deeper than {} levels",
@@ -94,6 +100,9 @@ class Scanner {
                                 expected));
           }
           open_.pop_back();
+          in_key_ = false;  // what follows a value or a header is no key
+        } else if (c == ',') {
+          in_key_ = !open_.empty() && text_[open_.back()] == '{';
         }
         ++i;
       }
@@ -117,6 +126,21 @@ class Scanner {
       }
     }
     return lo;
+  }
+
+  // Whether the quote at byte i opens a string as toml++ reads it: at the
+  // start of a key or value (after whitespace, '=', '[', '{', ',' or a line
+  // break), or after the dot of a dotted key. Inside a bare value token
+  // (1"x", 1."x") toml++ reads the quote as part of the token and looks at
+  // the characters after it as it does outside strings, so they are checked
+  // as such here (found by fuzzing: 'Z= 0)"s0\u03b9)"' reached the
+  // unreachable branch).
+  bool OpensString(size_t i) const {
+    if (i == 0 || (i == 3 && text_.compare(0, 3, "\xEF\xBB\xBF") == 0)) return true;
+    const char before = text_[i - 1];
+    if (before == '.') return in_key_;
+    return before == ' ' || before == '\t' || before == '\n' || before == '\r' || before == '=' ||
+           before == '[' || before == '{' || before == ',';
   }
 
   // A table header [name] or [[name]] opens at byte i (at the start of a
@@ -224,6 +248,7 @@ class Scanner {
   bool after_dot_ = false;
   bool in_part_ = false;
   bool line_start_ = true;  // only whitespace (or nothing) since the line began
+  bool in_key_ = true;      // where a key is read (not a value)
 };
 
 }  // namespace
