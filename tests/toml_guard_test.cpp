@@ -124,6 +124,50 @@ TEST(TomlGuard, RefusesBracketsThatCloseTheWrongKind) {
   EXPECT_EQ(ErrorOf("a = [{b = [1]}, {c = {d = 2}}]\n[t]\n[[u]]\n"), "");
 }
 
+TEST(TomlGuard, RefusesADateFollowedByOneDigit) {
+  // toml++ 3.3.0 asserts after reading "1979-05-27 1" as the start of a
+  // date-time: found by fuzzing.
+  for (const char* text :
+       {"x=1979-05-27 1\n", "x = [1979-05-27 1]", "x = {a = 0000-00-00 0}", "x = 1979-05-27 1"}) {
+    EXPECT_NE(ErrorOf(text).find("is neither a date nor a date-time"), std::string::npos) << text;
+  }
+  EXPECT_NE(ErrorOf("x=1979-05-27 1\n").find("t.toml:1:3:"), std::string::npos);
+  EXPECT_EQ(ErrorOf("x = 1979-05-27 07:32:00\ny = 1979-05-27\nz = 1979-05-27 # 1\n"), "");
+  EXPECT_EQ(ErrorOf("1979-05-27 = 1\n"), "");  // a key is not a value
+}
+
+TEST(TomlGuard, RefusesNonAsciiWhereTomlppAsksIfItIsWhitespace) {
+  // After a backslash in a multi-line basic string toml++ 3.3.0 asks whether
+  // the next character is whitespace (its unreachable branch for many
+  // non-ASCII characters): found by fuzzing ("""\<U+FCFF>""").
+  const std::string iota = "\xce\xb9";
+  EXPECT_NE(ErrorOf(R"(a = """\)"
+                    "\xef\xb3\xbf"
+                    R"(""")")
+                .find("t.toml:1:9: error: '\\\xef\xb3\xbf' is not an escape sequence"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"(a = "\)" + iota + "\"")
+                .find("t.toml:1:7: error: '\\" + iota + "' is not an escape sequence"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"(a = """x \)"
+                    "\n   " +
+                    iota + R"(""")")
+                .find("t.toml:2:4: error: '" + iota +
+                      "' right after a line-ending backslash cannot be read; write it as an "
+                      "escape (\\u03B9)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(R"(a = """x \  )" + iota + R"(""")").find("t.toml:1:13:"), std::string::npos);
+  // Non-ASCII anywhere else in strings is fine.
+  EXPECT_EQ(ErrorOf(R"(a = """)" + iota +
+                    R"( \)"
+                    "\n  x" +
+                    iota +
+                    R"(\n""")"
+                    "\nb = '''\\" +
+                    iota + "'''\n"),
+            "");
+}
+
 TEST(TomlGuard, RefusesBigFilesAndLines) {
   EXPECT_NE(ErrorOf(std::string(kMaxInputFileBytes + 1, '#'))
                 .find("t.toml: error: the file is "

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <string_view>
 #include <vector>
 
 #include "bifctl/model/errors.hpp"
@@ -58,6 +59,7 @@ class Scanner {
       } else if (static_cast<unsigned char>(c) >= 0x80) {
         NonAscii(i);
       } else if (IsBareKeyCharacter(c)) {
+        if (!in_key_ && !in_part_) DateThenDigit(i);
         if (!in_part_) StartPart(i);
         in_part_ = true;
         ++i;
@@ -143,6 +145,26 @@ class Scanner {
            before == '[' || before == '{' || before == ',';
   }
 
+  // A value that starts at byte i with a date, a space and one digit
+  // ("1979-05-27 1"): toml++ 3.3.0 takes the space for the separator of a
+  // date-time and asserts that a character follows the digit (found by
+  // fuzzing). Its test is looser than a date: ten digits or '-' with '-' at
+  // 4 and 7.
+  void DateThenDigit(size_t i) const {
+    if (i + 12 > text_.size()) return;
+    for (size_t k = 0; k < 10; ++k) {
+      const char d = text_[i + k];
+      const bool dash = k == 4 || k == 7;
+      if (dash ? d != '-' : !((d >= '0' && d <= '9') || (k > 0 && d == '-'))) return;
+    }
+    if (text_[i + 10] != ' ' || text_[i + 11] < '0' || text_[i + 11] > '9') return;
+    const char after = i + 12 < text_.size() ? text_[i + 12] : '\n';
+    if (std::string_view(" \t\r\n,]}#").find(after) == std::string_view::npos) return;
+    Fail(i, fmt::format("'{}' is neither a date nor a date-time (a time is HH:MM:SS, as in "
+                        "1979-05-27 07:32:00)",
+                        text_.substr(i, 12)));
+  }
+
   // A table header [name] or [[name]] opens at byte i (at the start of a
   // statement): its name must start with a key character or a quote
   // (toml++ 3.3.0 asserts that it does, and assumes it in a release build).
@@ -208,6 +230,7 @@ class Scanner {
       if (text_[i] == quote) return i + 1;
       if (quote == '"' && text_[i] == '\\' && i + 1 < text_.size() && text_[i + 1] != '\n' &&
           text_[i + 1] != '\r') {
+        EscapedAscii(i + 1);
         i = Character(i + 1);
         continue;
       }
@@ -232,12 +255,54 @@ class Scanner {
         return i;
       }
       if (quote == '"' && text_[i] == '\\' && i + 1 < text_.size()) {
-        i = Character(i + 1);
+        i = AfterBackslash(i + 1);
         continue;
       }
       i = Character(i);
     }
     Fail(start, fmt::format("the multi-line string is never closed (it ends with {})", delimiter));
+  }
+
+  // An escape names an ASCII character (b t n f r " \ u U); after a
+  // backslash toml++ 3.3.0 asks whether a non-ASCII character is whitespace,
+  // which for U+00A1..U+0499 and other ranges is its unreachable branch.
+  void EscapedAscii(size_t i) const {
+    if (static_cast<unsigned char>(text_[i]) < 0x80) return;
+    const size_t n = Utf8SequenceLength(text_, i);
+    if (n == 0) InvalidUtf8(i);
+    Fail(i, fmt::format("'\\{}' is not an escape sequence (\\b \\t \\n \\f \\r \\\" \\\\ \\uXXXX "
+                        "\\UXXXXXXXX)",
+                        text_.substr(i, n)));
+  }
+  // Past what follows a backslash (at byte i - 1) of a multi-line basic
+  // string: an escape, or a line-ending backslash and the whitespace and
+  // line breaks it removes. toml++ 3.3.0 asks whether the first character
+  // after those is whitespace, so it must not be a non-ASCII one (found by
+  // fuzzing: """\<U+FCFF>""").
+  size_t AfterBackslash(size_t i) const {
+    auto space = [&](size_t k) { return text_[k] == ' ' || text_[k] == '\t'; };
+    auto line_break = [&](size_t k) { return text_[k] == '\n' || text_[k] == '\r'; };
+    if (!space(i) && !line_break(i)) {
+      EscapedAscii(i);
+      return Character(i);
+    }
+    size_t k = i;
+    while (k < text_.size() && (space(k) || line_break(k))) ++k;
+    if (k < text_.size() && static_cast<unsigned char>(text_[k]) >= 0x80) {
+      const size_t n = Utf8SequenceLength(text_, k);
+      if (n == 0) InvalidUtf8(k);
+      Fail(k, fmt::format("'{}' right after a line-ending backslash cannot be read; write it as "
+                          "an escape (\\u{:04X})",
+                          text_.substr(k, n), static_cast<uint32_t>(DecodeAt(k, n))));
+    }
+    return k;
+  }
+  char32_t DecodeAt(size_t i, size_t n) const {
+    const auto byte = [&](size_t k) { return static_cast<unsigned char>(text_[i + k]); };
+    if (n == 2) return (byte(0) & 0x1Fu) << 6 | (byte(1) & 0x3Fu);
+    if (n == 3) return (byte(0) & 0x0Fu) << 12 | (byte(1) & 0x3Fu) << 6 | (byte(2) & 0x3Fu);
+    return (byte(0) & 0x07u) << 18 | (byte(1) & 0x3Fu) << 12 | (byte(2) & 0x3Fu) << 6 |
+           (byte(3) & 0x3Fu);
   }
 
   const SourceText& source_;
