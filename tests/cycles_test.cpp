@@ -349,5 +349,39 @@ TEST(CycleContinuation, TheStableWingRockOrbitIsWhereASimulationSettles) {
   }
 }
 
+// HP115 with n3 a relative 1e-6 from where beta2 vanishes (docs/hp115.md):
+// along the first orbits alpha moves by less than the corrector's accuracy
+// and the sign of d alpha/ds is rounding. Folds of cycles there are noise:
+// none is listed, and the branch says why.
+TEST(CycleContinuation, NoiseFoldsNextToANearlyDegenerateHopfPointAreNotListed) {
+  auto model = LoadModel("hp115");
+  const int alpha = model->info().ParameterIndex("alpha");
+  const int n3 = model->info().ParameterIndex("n3");
+  auto hopf_at = [&](double value) {
+    OperatingPoint at = DefaultsWith(*model, "alpha", 0.275);
+    at.p[n3] = value;
+    return ComputeHopfNormalForm(*model, at, alpha);
+  };
+  const double beta2_0 = hopf_at(0.0).beta2, beta2_10 = hopf_at(-10.0).beta2;
+  const double zero = beta2_0 * 10.0 / (beta2_10 - beta2_0);
+  for (double offset : {-1.565e-6, 1.565e-6}) {
+    const HopfNormalForm h = hopf_at(zero + offset);
+    ASSERT_TRUE(h.nearly_degenerate());
+    CycleOptions o;
+    o.parameter_min = 0.1;
+    o.parameter_max = 0.6;
+    o.initial_step = 1e-5;
+    o.max_steps = 60;
+    const CycleBranch b = ContinueCycles(model, h.point, alpha, StartFromHopf(*model, h, o), o);
+    for (int i : b.special) {
+      const CyclePoint& p = b.points[i];
+      if (p.type == CyclePointType::kFold)
+        EXPECT_GT(std::abs(p.parameter - h.mu_c), 1e-8) << "a fold of noise at " << p.parameter;
+    }
+    ASSERT_FALSE(b.warnings.empty()) << offset;
+    EXPECT_NE(b.warnings.front().find("is not resolved"), std::string::npos) << b.warnings.front();
+  }
+}
+
 }  // namespace
 }  // namespace bifctl

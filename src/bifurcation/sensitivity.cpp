@@ -19,11 +19,12 @@ std::vector<HopfSensitivity> ComputeHopfSensitivities(const Model& model,
     Eigen::VectorXd dp = Eigen::VectorXd::Zero(hopf.point.p.size());
     dp[j] = 1.0;
     const auto rate = EigenvalueRate(model, hopf.point, dp, hopf.r, hopf.l);
-    row.dmu_c = -rate.real() / hopf.transversality;
+    // Without a transversal crossing mu_c does not move smoothly.
+    row.dmu_c = hopf.transversal() ? -rate.real() / hopf.transversality : std::nan("");
     auto beta2_at = [&](double delta) {
       OperatingPoint at = hopf.point;
       at.p[j] += delta;
-      at.p[hopf.parameter] += row.dmu_c * delta;  // first-order guess
+      if (std::isfinite(row.dmu_c)) at.p[hopf.parameter] += row.dmu_c * delta;  // first order
       return ComputeHopfNormalForm(model, at, hopf.parameter, options).beta2;
     };
     const double h = 1e-3 * (row.value != 0.0 ? std::abs(row.value) : 1.0);

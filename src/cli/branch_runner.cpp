@@ -89,7 +89,17 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
     try {
       json j;
       std::string label;
-      if (p.type == PointType::kHopf) {
+      if (!p.located && p.type != PointType::kHopf) {
+        // A branch point or fold known only by its bracket: its coefficients
+        // would be those of a nearby regular point.
+        label = fmt::format("{}{}", ToString(p.type),
+                            p.type == PointType::kFold ? ++folds : ++branch_points);
+        a.text += fmt::format("  {:<5} {}\n", label, p.note);
+        j = {{"type", ToString(p.type)}, {"located", false}, {"note", p.note}};
+      } else if (p.type == PointType::kHopf) {
+        if (!p.located)
+          a.text += fmt::format("  HB near {} = {:.12g}: {}\n", branch.parameter_name, p.parameter,
+                                p.note);
         HopfOptions ho;
         ho.normalise_component = normalise;
         const HopfNormalForm h =
@@ -99,8 +109,7 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
                        : fmt::format(
                              "  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
                              "{:.8g}  ({})\n",
-                             label, h.parameter_name, h.mu_c, h.omega, h.beta2,
-                             h.supercritical() ? "supercritical" : "subcritical");
+                             label, h.parameter_name, h.mu_c, h.omega, h.beta2, h.ShortVerdict());
         j = ToJson(info, h);
         a.hopf.push_back(h);
       } else if (p.type == PointType::kFold) {

@@ -158,9 +158,8 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
   for (size_t k = 0; k < hopf_points.size(); ++k) {
     const HopfNormalForm& h = hopf_points[k];
     CycleStart start = StartFromHopf(*s.model, h, options);
-    start.origin =
-        fmt::format("{} ({} = {:.10g}, {})", k < labels.size() ? labels[k] : "HB", h.parameter_name,
-                    h.mu_c, h.supercritical() ? "supercritical" : "subcritical");
+    start.origin = fmt::format("{} ({} = {:.10g}, {})", k < labels.size() ? labels[k] : "HB",
+                               h.parameter_name, h.mu_c, h.ShortVerdict());
     Setup at_hopf = s;
     at_hopf.at = h.point;
     RunWithSwitches(at_hopf, parameter, std::move(start), args, options, &report);

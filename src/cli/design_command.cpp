@@ -45,7 +45,8 @@ std::string SideBySide(const HopfDesign& d, const DesignVerification& v, double 
   row("d Re(lambda)/d " + o.parameter_name, o.transversality, c.transversality);
   row("beta2", o.beta2, c.beta2);
   row("l1 (Kuznetsov)", o.l1, c.l1);
-  row("mu2", o.mu2, c.mu2);
+  auto mu2 = [](const HopfNormalForm& h) { return h.predicts_orbits() ? h.mu2 : std::nan(""); };
+  row("mu2", mu2(o), mu2(c));
   // At the goal's distance, or 10% of mu_c on the side of stable orbits.
   const double dmu = distance != 0.0
                          ? distance
@@ -55,9 +56,7 @@ std::string SideBySide(const HopfDesign& d, const DesignVerification& v, double 
   row(fmt::format("amplitude of {} at {} = {:.6g}", state, o.parameter_name, mu),
       o.PredictedAmplitude(mu, o.normalise_component),
       c.PredictedAmplitude(mu, c.normalise_component));
-  out += fmt::format("  {:<32} {:>18} {:>18}\n", "verdict",
-                     o.supercritical() ? "supercritical" : "subcritical",
-                     c.supercritical() ? "supercritical" : "subcritical");
+  out += fmt::format("  {:<32} {:>18} {:>18}\n", "verdict", o.ShortVerdict(), c.ShortVerdict());
   return out;
 }
 
@@ -105,8 +104,7 @@ class DesignCommand : public Command {
     const HopfDesign d = DesignHopfControl(s.model, guess, parameter, options);
     out << fmt::format("Hopf point of {} at {} = {:.12g} (omega = {:.8g}, beta2 = {:.8g}, {})\n",
                        info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.open_loop.omega,
-                       d.open_loop.beta2,
-                       d.open_loop.supercritical() ? "supercritical" : "subcritical");
+                       d.open_loop.beta2, d.open_loop.ShortVerdict());
     out << FormatSeries(d);
     out << FormatPolynomial(d);
     out << fmt::format("\nTarget beta2 = {:.10g}\n", d.target_beta2);

@@ -367,7 +367,8 @@ class ReportCommand : public Command {
         {"d Re(lambda)/d " + o.parameter_name, Cell(o.transversality), Cell(c.transversality)});
     t.rows.push_back({"beta2", Cell(o.beta2), Cell(c.beta2)});
     t.rows.push_back({"l1 (Kuznetsov)", Cell(o.l1), Cell(c.l1)});
-    t.rows.push_back({"mu2", Cell(o.mu2), Cell(c.mu2)});
+    auto mu2 = [](const HopfNormalForm& h) { return h.predicts_orbits() ? h.mu2 : std::nan(""); };
+    t.rows.push_back({"mu2", Cell(mu2(o)), Cell(mu2(c))});
     const double dmu = options.goal.kind == DesignGoalKind::kAmplitude
                            ? options.goal.distance
                            : o.side() * 0.1 * std::max(0.1, std::abs(o.mu_c));

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
+#include "bifctl/continuation/branch_events.hpp"
+#include "bifctl/continuation/branch_point_system.hpp"
 #include "bifctl/model/errors.hpp"
 
 namespace bifctl {
@@ -91,23 +94,9 @@ int Branch::CountOf(PointType type) const {
 
 namespace {
 
-// What the continuation knows about an accepted point.
-struct PointData {
-  Eigen::VectorXd y;  // (x, parameter)
-  Eigen::VectorXd t;  // unit tangent
-  Spectrum spectrum;
-  Eigen::VectorXcd eigenvalue_rate;  // d lambda / ds along t
-  double bordered_det = 0.0;         // det [f_x f_p; t^T]
-};
-
-// An event found over one step: a test function changes sign on [a, b]
-// (arclength from the anchor point along its tangent).
-struct Event {
-  PointType type;
-  double a, b;
-  double psi_a, psi_b;
-  std::complex<double> lambda_a, lambda_b;  // tracked eigenvalue (Hopf)
-};
+// A Hopf point found at an end of the branch (the start, or a bound it
+// stopped on) lies within this many location tolerances of it.
+constexpr double kEndHopfTolerance = 10.0;
 
 }  // namespace
 
@@ -116,7 +105,7 @@ struct Continuation::State {
   int parameter;
   ContinuationOptions options;
   Branch branch;
-  PointData current;
+  BranchSample current;
   double step = 0.0;
   int steps = 0;
   int n = 0;
@@ -128,13 +117,18 @@ struct Continuation::State {
     return at;
   }
 
-  // Newton on [f(y); t0 . (y - y0) - sigma] = 0 from y_guess.
+  // Newton on [f(y); t0 . (y - y0) - sigma] = 0 from y_guess. Converged when
+  // the update and the residual are below the tolerance, or, next to a
+  // singular point (a branch point, where this system is singular and the
+  // update cannot shrink below rounding divided by the smallest singular
+  // value), when the residual is at rounding and the updates stop shrinking.
   std::optional<Eigen::VectorXd> Correct(const Eigen::VectorXd& y_guess, const Eigen::VectorXd& y0,
                                          const Eigen::VectorXd& t0, double sigma, double tolerance,
                                          int max_iterations, int* iterations) const {
     Eigen::VectorXd y = y_guess;
     Eigen::MatrixXd M(n + 1, n + 1);
     Eigen::VectorXd G(n + 1);
+    double previous_size = std::numeric_limits<double>::infinity();
     for (int it = 0; it <= max_iterations; ++it) {
       const OperatingPoint at = AtY(y);
       const Eigen::VectorXd f = Rhs(*model, at);
@@ -149,16 +143,19 @@ struct Continuation::State {
       y += dy;
       if (iterations) *iterations = it + 1;
       const double size = dy.lpNorm<Eigen::Infinity>() / std::max(1.0, y.lpNorm<Eigen::Infinity>());
-      if (size < tolerance && f.lpNorm<Eigen::Infinity>() < 1e3 * tolerance) {
-        return y;
-      }
+      const double residual = f.lpNorm<Eigen::Infinity>();
+      if (size < tolerance && residual < 1e3 * tolerance) return y;
+      const double floor = 1e-14 * std::max(1.0, M.cwiseAbs().rowwise().sum().maxCoeff()) *
+                           std::max(1.0, y.lpNorm<Eigen::Infinity>());
+      if (residual <= floor && size < 1e-6 && size >= 0.5 * previous_size) return y;
+      previous_size = size;
     }
     return std::nullopt;
   }
 
   // Tangent, spectrum and test-function values at a corrected point.
-  PointData Analyse(const Eigen::VectorXd& y, const Eigen::VectorXd& t_ref) const {
-    PointData d;
+  BranchSample Analyse(const Eigen::VectorXd& y, const Eigen::VectorXd& t_ref) const {
+    BranchSample d;
     d.y = y;
     const OperatingPoint at = AtY(y);
     const Eigen::MatrixXd A = ExtendedJacobian(*model, at, parameter);
@@ -185,7 +182,7 @@ struct Continuation::State {
     return d;
   }
 
-  BranchPoint MakePoint(const PointData& d, PointType type, double arclength) {
+  BranchPoint MakePoint(const BranchSample& d, PointType type, double arclength) const {
     BranchPoint p;
     p.x = d.y.head(n);
     p.parameter = d.y[n];
@@ -199,71 +196,8 @@ struct Continuation::State {
     return p;
   }
 
-  // Nearest eigenvalue of `s` to `target` among those with Im >= 0.
-  // The eigenvalue of the upper half plane nearest to `target`: among the
-  // complex ones first (a tracked pair must not be taken for a real
-  // eigenvalue that happens to lie nearer while the pair moves fast), else
-  // among all (the pair has become real: the caller rejects it).
-  static std::complex<double> Nearest(const Spectrum& s, std::complex<double> target,
-                                      double min_imag) {
-    std::complex<double> best = s.eigenvalues[0];
-    double distance = std::numeric_limits<double>::infinity();
-    for (const double floor : {min_imag, -1.0}) {
-      for (int k = 0; k < s.eigenvalues.size(); ++k) {
-        const auto v = s.eigenvalues[k];
-        if (v.imag() < 0 || (floor > 0 && v.imag() <= floor)) continue;
-        if (std::abs(v - target) < distance) {
-          distance = std::abs(v - target);
-          best = v;
-        }
-      }
-      if (std::isfinite(distance)) break;
-    }
-    return best;
-  }
-
-  // Matches eigenvalues of `next` to those of `prev` over a step h.
-  std::vector<int> Match(const PointData& prev, const PointData& next, double h) const {
-    std::vector<int> match(n, -1);
-    std::vector<char> used(n, 0);
-    // Greedy on all pair distances, smallest first.
-    std::vector<std::tuple<double, int, int>> pairs;
-    for (int k = 0; k < n; ++k) {
-      const auto predicted = prev.spectrum.eigenvalues[k] + h * prev.eigenvalue_rate[k];
-      for (int j = 0; j < n; ++j)
-        pairs.emplace_back(std::abs(next.spectrum.eigenvalues[j] - predicted), k, j);
-    }
-    std::sort(pairs.begin(), pairs.end());
-    for (const auto& [dist, k, j] : pairs) {
-      if (match[k] >= 0 || used[j]) continue;
-      match[k] = j;
-      used[j] = 1;
-    }
-    return match;
-  }
-
-  double FrequencyTolerance(const PointData& d) const {
-    return 1e-8 * std::max(1.0, d.spectrum.eigenvalues.cwiseAbs().maxCoeff());
-  }
-
-  // Test-function value of an event type at a corrected point.
-  double Psi(PointType type, const PointData& d, std::complex<double>* tracked) const {
-    switch (type) {
-      case PointType::kFold:
-        return d.t[n];
-      case PointType::kBranchPoint:
-        return d.bordered_det;
-      case PointType::kHopf: {
-        *tracked = Nearest(d.spectrum, *tracked, FrequencyTolerance(d));
-        return tracked->real();
-      }
-      default:
-        return 0.0;
-    }
-  }
-
   // Corrected point at arclength sigma from the current point.
-  std::optional<PointData> PointAt(double sigma) const {
+  std::optional<BranchSample> PointAt(double sigma) const {
     const Eigen::VectorXd guess = current.y + sigma * current.t;
     auto y = Correct(guess, current.y, current.t, sigma, std::min(1e-13, options.newton_tolerance),
                      25, nullptr);
@@ -271,159 +205,167 @@ struct Continuation::State {
     return Analyse(*y, current.t);
   }
 
-  // Locates the zero of psi on [a, b] by the Illinois variant of regula
-  // falsi (superlinear, keeps the bracket).
-  std::optional<std::pair<double, PointData>> Locate(Event e) const {
-    double a = e.a, b = e.b, fa = e.psi_a, fb = e.psi_b;
-    std::complex<double> la = e.lambda_a, lb = e.lambda_b;
-    int side = 0;
-    std::optional<PointData> best;
-    double best_sigma = 0.0;
-    const double tolerance = 0.1 * options.locate_tolerance;
-    for (int it = 0; it < 100; ++it) {
-      double c = (fa == fb) ? 0.5 * (a + b) : b - fb * (b - a) / (fb - fa);
-      if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
-      auto d = PointAt(c);
-      if (!d) {
-        c = 0.5 * (a + b);
-        d = PointAt(c);
-        if (!d) return std::nullopt;
-      }
-      // Track the eigenvalue from the nearer end of the bracket.
-      std::complex<double> lc = (std::abs(c - a) < std::abs(c - b)) ? la : lb;
-      const double fc = Psi(e.type, *d, &lc);
-      best = d;
-      best_sigma = c;
-      if (fc == 0.0) break;
-      if ((fc > 0) == (fa > 0)) {
-        a = c;
-        fa = fc;
-        la = lc;
-        if (side == -1) fb *= 0.5;
-        side = -1;
-      } else {
-        b = c;
-        fb = fc;
-        lb = lc;
-        if (side == +1) fa *= 0.5;
-        side = +1;
-      }
-      // Bracket in arclength; the parameter moves at most as fast.
-      if (std::abs(b - a) < tolerance) break;
-    }
-    if (!best) return std::nullopt;
-    return std::make_pair(best_sigma, *best);
+  StepContext Context() const {
+    StepContext c;
+    c.start = &current;
+    c.sample_at = [this](double sigma) { return PointAt(sigma); };
+    c.parameter_name = branch.parameter_name;
+    return c;
   }
 
-  // Hopf events on [a, b] (arclength from the current point), from the
-  // spectra at both ends, appended to `events`. Returns false when the ends
-  // cannot tell (the events are then incomplete): a pair that is complex at one end only and whose
-  // real part has the other sign at the other end formed or split within the interval, perhaps
-  // after crossing the axis as a pair (next to a fold, say); the caller then looks at the halves.
-  bool HopfEvents(const PointData& pa, double a, const PointData& pb, double b,
-                  std::vector<Event>* events) const {
-    const double h = b - a;
-    const std::vector<int> match = Match(pa, pb, h);
-    const double tol0 = FrequencyTolerance(pa), tol1 = FrequencyTolerance(pb);
-    bool resolved = true;
-    for (int k = 0; k < n; ++k) {
-      const int j = match[k];
-      if (j < 0) continue;
-      const auto l0 = pa.spectrum.eigenvalues[k];
-      const auto l1 = pb.spectrum.eigenvalues[j];
-      const bool complex0 = std::abs(l0.imag()) > tol0, complex1 = std::abs(l1.imag()) > tol1;
-      if (complex0 != complex1 && (l0.real() > 0) != (l1.real() > 0)) resolved = false;
+  void Warn(const std::string& text) {
+    if (std::find(branch.warnings.begin(), branch.warnings.end(), text) == branch.warnings.end())
+      branch.warnings.push_back(text);
+  }
+
+  // The number of eigenvalue pairs of `s` within rounding of `lambda` (the
+  // critical pair's multiplicity at a Hopf point).
+  static int PairMultiplicity(const Spectrum& s, std::complex<double> lambda) {
+    int count = 0;
+    const double tolerance = 1e-6 * std::max(1.0, std::abs(lambda));
+    for (int k = 0; k < s.eigenvalues.size(); ++k)
+      count += s.eigenvalues[k].imag() > 0 && std::abs(s.eigenvalues[k] - lambda) <= tolerance;
+    return std::max(count, 1);
+  }
+
+  // The special points of the step current -> next (next at sigma = h), in
+  // arclength order.
+  std::vector<BranchPoint> StepEvents(const BranchSample& next, double h, double s0) {
+    std::vector<BranchPoint> found;
+    if (!options.detect_bifurcations) return found;
+    const StepContext context = Context();
+    EventScan scan = ScanStep(context, next, h);
+    for (const std::string& w : scan.warnings) Warn(w);
+    std::vector<std::pair<double, BranchPoint>> points;
+    for (const BranchEvent& e : scan.events) {
+      LocatedEvent located = LocateEvent(context, e, 0.1 * options.locate_tolerance);
+      if (e.type == PointType::kBranchPoint) RefineBranchPoint(e, &located);
+      const BranchSample& d = located.sample;
+      if (located.located && e.type == PointType::kHopf) {
+        // A crossing with vanishing frequency is a real eigenvalue (LP/BP),
+        // and one whose tracked pair is not on the axis there is a real
+        // crossing that the tracking mistook for it.
+        if (std::abs(located.lambda.imag()) <= FrequencyTolerance(d.spectrum)) continue;
+        if (!e.tangency &&
+            std::abs(located.lambda.real()) > 1e-3 * std::max(std::abs(e.psi_a), std::abs(e.psi_b)))
+          continue;
+      }
+      BranchPoint p = MakePoint(d, e.type, s0 + (d.y - current.y).norm());
+      const double mu_a = e.sample_a->y[n], mu_b = e.sample_b->y[n];
+      p.bracket_low = std::min(mu_a, mu_b);
+      p.bracket_high = std::max(mu_a, mu_b);
+      p.psi_low = mu_a <= mu_b ? e.psi_a : e.psi_b;
+      p.psi_high = mu_a <= mu_b ? e.psi_b : e.psi_a;
+      p.located = located.located;
+      p.tangency = e.tangency;
+      if (!located.located) {
+        p.note = fmt::format(
+            "detected but not located: the test function changes sign from {:.3g} to {:.3g} "
+            "between {} = {:.12g} and {:.12g}; {}",
+            p.psi_low, p.psi_high, branch.parameter_name, p.bracket_low, p.bracket_high,
+            located.reason);
+      } else if (e.tangency) {
+        p.note =
+            "the real part of a complex pair touches zero here without a sign change that "
+            "rounding can resolve: two Hopf points within rounding of each other, or none";
+      }
+      if (e.type == PointType::kHopf) p.multiplicity = PairMultiplicity(d.spectrum, located.lambda);
+      points.emplace_back(located.sigma, std::move(p));
     }
-    for (int k = 0; k < n; ++k) {
-      const int j = match[k];
-      if (j < 0) continue;
-      // Each pair once, by its upper member at a. Right after a pair forms
-      // its eigenvalues move fast (like a square root), and the matching may
-      // give the conjugate at b: it is the same pair.
-      const auto l0 = pa.spectrum.eigenvalues[k];
-      const auto l1 = std::conj(pb.spectrum.eigenvalues[j]).imag() > 0
-                          ? std::conj(pb.spectrum.eigenvalues[j])
-                          : pb.spectrum.eigenvalues[j];
-      if (!(l0.imag() > tol0 && l1.imag() > tol1)) continue;
-      const double v0 = l0.real(), v1 = l1.real();
-      if ((v0 > 0) != (v1 > 0)) {
-        events->push_back({PointType::kHopf, a, b, v0, v1, l0, l1});
+    std::sort(points.begin(), points.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (auto& [sigma, p] : points) {
+      if (!found.empty() && Duplicate(found.back(), p)) {
+        // Two pairs crossing at one point (a repeated eigenvalue) are one
+        // Hopf point of higher multiplicity; a fold on top of a branch point
+        // is the branch point (the parameter turns on a branch through it).
+        if (p.type == PointType::kBranchPoint) found.back() = std::move(p);
+        if (p.type == PointType::kHopf && found.back().multiplicity < 2)
+          Warn(fmt::format(
+              "two crossings of the imaginary axis were located at the same simple Hopf point "
+              "({} = {:.10g}): a pair was followed wrongly and another Hopf point nearby may be "
+              "missing (a smaller --ds-max helps)",
+              branch.parameter_name, p.parameter));
         continue;
       }
-      // Same sign at both ends: does the cubic Hermite interpolant of Re
-      // lambda (values and exact slopes) dip across zero in between?
-      const double d0 = pa.eigenvalue_rate[k].real() * h;
-      const double d1 = pb.eigenvalue_rate[j].real() * h;
-      // H(s) = h00 v0 + h10 d0 + h01 v1 + h11 d1 on s in [0, 1]; find the
-      // extremum from H'(s) = 0 (a quadratic).
-      const double qa = 6 * v0 + 3 * d0 - 6 * v1 + 3 * d1;
-      const double qb = -6 * v0 - 4 * d0 + 6 * v1 - 2 * d1;
-      const double qc = d0;
-      std::vector<double> roots;
-      if (std::abs(qa) < 1e-300) {
-        if (qb != 0) roots.push_back(-qc / qb);
-      } else {
-        const double disc = qb * qb - 4 * qa * qc;
-        if (disc >= 0) {
-          roots.push_back((-qb + std::sqrt(disc)) / (2 * qa));
-          roots.push_back((-qb - std::sqrt(disc)) / (2 * qa));
-        }
-      }
-      for (double s : roots) {
-        if (!(s > 0 && s < 1)) continue;
-        const double s2 = s * s, s3 = s2 * s;
-        const double value = (2 * s3 - 3 * s2 + 1) * v0 + (s3 - 2 * s2 + s) * d0 +
-                             (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * d1;
-        if ((value > 0) == (v0 > 0)) continue;
-        // Confirm on the branch itself before reporting two crossings.
-        const double m = a + s * h;
-        auto mid = PointAt(m);
-        if (!mid) continue;
-        std::complex<double> lm = l0 + s * (l1 - l0);
-        const double vm = Psi(PointType::kHopf, *mid, &lm);
-        if ((vm > 0) == (v0 > 0)) continue;
-        events->push_back({PointType::kHopf, a, m, v0, vm, l0, lm});
-        events->push_back({PointType::kHopf, m, b, vm, v1, lm, l1});
-        break;
-      }
+      found.push_back(std::move(p));
     }
-    return resolved;
+    return found;
   }
 
-  // Sign changes of the test functions over the step current -> next.
-  std::vector<Event> DetectEvents(const PointData& next, double h) const {
-    std::vector<Event> events;
-    if (options.detect_bifurcations) EventsOn(current, 0.0, next, h, 0, &events);
-    return events;
+  // Next to a branch point the corrector is accurate to about sqrt(rounding)
+  // only (it is singular there): the regular defining system of
+  // branch_point_system.hpp gives the point itself, when it converges to a
+  // point inside the event's bracket.
+  void RefineBranchPoint(const BranchEvent& e, LocatedEvent* located) const {
+    const auto solution = SolveBranchPointSystem(*model, branch.base, parameter, located->sample.y);
+    if (!solution) return;
+    const double mu = solution->y[n];
+    const double lo = std::min(e.sample_a->y[n], e.sample_b->y[n]);
+    const double hi = std::max(e.sample_a->y[n], e.sample_b->y[n]);
+    const double margin = options.locate_tolerance * std::max(1.0, std::abs(mu));
+    const double span = (e.sample_b->y - e.sample_a->y).norm();
+    if (mu < lo - margin || mu > hi + margin) return;
+    if ((solution->y - located->sample.y).norm() > span + margin) return;
+    // The branch's own tangent, from the nearby point: at the branch point
+    // itself the bordered system that defines it is singular.
+    const Eigen::VectorXd tangent = located->sample.t;
+    located->sample = Analyse(solution->y, current.t);
+    located->sample.t = tangent;
+    located->sigma = current.t.dot(solution->y - current.y);
+    located->located = true;
+    located->reason.clear();
   }
 
-  // Sign changes of the test functions on [a, b] (arclength from the current
-  // point). The halves are examined instead, down to 1/1024, when the ends
-  // cannot tell (see HopfEvents) or when the unstable count changes by more
-  // than the events found explain (one per real crossing, two per Hopf
-  // point: two crossings cancelled in one test function, or eigenvalues
-  // matched wrongly because they move fast right after a pair forms).
-  void EventsOn(const PointData& pa, double a, const PointData& pb, double b, int depth,
-                std::vector<Event>* events) const {
-    constexpr int kMaxDepth = 10;
-    std::vector<Event> local;
-    if ((pa.t[n] > 0) != (pb.t[n] > 0))
-      local.push_back({PointType::kFold, a, b, pa.t[n], pb.t[n], {}, {}});
-    if ((pa.bordered_det > 0) != (pb.bordered_det > 0))
-      local.push_back({PointType::kBranchPoint, a, b, pa.bordered_det, pb.bordered_det, {}, {}});
-    const bool resolved = HopfEvents(pa, a, pb, b, &local);
-    int explained = 0;
-    for (const Event& e : local) explained += e.type == PointType::kHopf ? 2 : 1;
-    const int change = std::abs(pb.spectrum.unstable_count - pa.spectrum.unstable_count);
-    if ((!resolved || change > explained) && depth < kMaxDepth) {
-      const double m = 0.5 * (a + b);
-      if (auto mid = PointAt(m)) {
-        EventsOn(pa, a, *mid, m, depth + 1, events);
-        EventsOn(*mid, m, pb, b, depth + 1, events);
-        return;
-      }
+  bool Duplicate(const BranchPoint& a, const BranchPoint& b) const {
+    if (!a.located || !b.located) return false;
+    const double close = 10 * options.locate_tolerance * std::max(1.0, std::abs(a.parameter));
+    if (std::abs(a.parameter - b.parameter) > close) return false;
+    if (a.type == PointType::kHopf && b.type == PointType::kHopf) return true;
+    auto is = [](const BranchPoint& p, PointType t) { return p.type == t; };
+    return (is(a, PointType::kFold) && is(b, PointType::kBranchPoint)) ||
+           (is(a, PointType::kBranchPoint) && is(b, PointType::kFold));
+  }
+
+  // A complex pair of `d` on the imaginary axis to within the location
+  // tolerance in arclength (its real part over its rate): a Hopf point at
+  // an end of the branch, where no step brackets it.
+  std::optional<BranchPoint> HopfAtEnd(const BranchSample& d, double arclength) const {
+    const Eigen::VectorXcd rates = SigmaRates(d, d.t);
+    const double tolerance = FrequencyTolerance(d.spectrum);
+    for (int k = 0; k < d.spectrum.eigenvalues.size(); ++k) {
+      const std::complex<double> lambda = d.spectrum.eigenvalues[k];
+      if (!(lambda.imag() > tolerance)) continue;
+      // Crossing with a speed above rounding (a pair that sits on the axis
+      // for every parameter value, as in a conservative system, crosses
+      // nothing), within the tolerance of this point.
+      const double rate = std::abs(rates[k].real());
+      if (!(rate > 1e-12 * d.spectrum.scale)) continue;
+      if (std::abs(lambda.real()) / rate > kEndHopfTolerance * options.locate_tolerance) continue;
+      BranchPoint p = MakePoint(d, PointType::kHopf, arclength);
+      p.multiplicity = PairMultiplicity(d.spectrum, lambda);
+      p.bracket_low = p.bracket_high = p.parameter;
+      p.psi_low = p.psi_high = lambda.real();
+      p.note = "on the end of the branch";
+      return p;
     }
-    events->insert(events->end(), local.begin(), local.end());
+    return std::nullopt;
+  }
+
+  // Adds a Hopf point at the last point of the branch when one lies there
+  // and the last step did not report it.
+  void CheckEndForHopf() {
+    if (!options.detect_bifurcations) return;
+    const BranchPoint& last = branch.points.back();
+    auto hopf = HopfAtEnd(current, last.arclength);
+    if (!hopf) return;
+    if (!branch.special.empty()) {
+      const BranchPoint& previous = branch.points[branch.special.back()];
+      if (Duplicate(previous, *hopf)) return;
+    }
+    const int index = static_cast<int>(branch.points.size()) - 1;
+    branch.points.insert(branch.points.begin() + index, *hopf);
+    branch.special.push_back(index);
   }
 };
 
@@ -452,27 +394,45 @@ Continuation::Continuation(ModelPtr model, const OperatingPoint& start, int para
                     "[{}, {}]",
                     s.branch.parameter_name, mu0, options.parameter_min, options.parameter_max));
   }
-  NewtonOptions newton;
-  newton.residual_tolerance = options.newton_tolerance;
-  const EquilibriumResult eq = SolveEquilibrium(*s.model, start, newton);
-  if (!eq.converged()) {
-    throw NumericalError(fmt::format("no equilibrium at the start of the branch ({} = {}): {}",
-                                     s.branch.parameter_name, mu0, eq.message));
-  }
   Eigen::VectorXd y(s.n + 1);
-  y.head(s.n) = eq.point.x;
+  y.head(s.n) = start.x;
   y[s.n] = mu0;
   Eigen::VectorXd reference = Eigen::VectorXd::Zero(s.n + 1);
   if (initial_tangent) {
     if (initial_tangent->size() != s.n + 1)
       throw InputError("the initial tangent must have n + 1 components");
     reference = initial_tangent->normalized();
+    const auto corrected = s.Correct(y, y, reference, 0.0, options.newton_tolerance, 25, nullptr);
+    if (!corrected) {
+      throw NumericalError(
+          fmt::format("no equilibrium near the start of the branch ({} = {}) in the hyperplane "
+                      "normal to the initial direction",
+                      s.branch.parameter_name, mu0));
+    }
+    y = *corrected;
+    if (y[s.n] < options.parameter_min || y[s.n] > options.parameter_max)
+      throw NumericalError(
+          fmt::format("the start of the branch moved outside the range, to {} = {}",
+                      s.branch.parameter_name, y[s.n]));
   } else {
+    NewtonOptions newton;
+    newton.residual_tolerance = options.newton_tolerance;
+    const EquilibriumResult eq = SolveEquilibrium(*s.model, start, newton);
+    if (!eq.converged()) {
+      throw NumericalError(fmt::format("no equilibrium at the start of the branch ({} = {}): {}",
+                                       s.branch.parameter_name, mu0, eq.message));
+    }
+    y.head(s.n) = eq.point.x;
     reference[s.n] = options.direction;
   }
   s.current = s.Analyse(y, reference);
-  if (initial_tangent) s.current.t = reference;
   s.branch.points.push_back(s.MakePoint(s.current, PointType::kStart, 0.0));
+  if (options.detect_bifurcations) {
+    if (auto hopf = s.HopfAtEnd(s.current, 0.0)) {
+      s.branch.special.push_back(1);
+      s.branch.points.push_back(*hopf);
+    }
+  }
 }
 
 Continuation::~Continuation() = default;
@@ -518,7 +478,7 @@ void Continuation::Step() {
   }
   ++s.steps;
   double h = s.step;
-  PointData next = s.Analyse(*y, s.current.t);
+  BranchSample next = s.Analyse(*y, s.current.t);
 
   // Stop exactly on a parameter bound.
   bool at_bound = false;
@@ -527,7 +487,7 @@ void Continuation::Step() {
     const double bound = mu1 > o.parameter_max ? o.parameter_max : o.parameter_min;
     const double f0 = s.current.y[n] - bound, f1 = mu1 - bound;
     double a = 0, b = h, fa = f0, fb = f1;
-    std::optional<PointData> hit;
+    std::optional<BranchSample> hit;
     for (int it = 0; it < 60; ++it) {
       double c = (fa == fb) ? 0.5 * (a + b) : b - fb * (b - a) / (fb - fa);
       if (!(c > a && c < b)) c = 0.5 * (a + b);
@@ -562,26 +522,12 @@ void Continuation::Step() {
   }
 
   // Events over this step, located and inserted in arclength order.
-  std::vector<std::pair<double, BranchPoint>> found;
   const double s0 = branch.points.back().arclength;
-  for (const Event& e : s.DetectEvents(next, h)) {
-    auto located = s.Locate(e);
-    if (!located) continue;
-    const auto& [sigma, d] = *located;
-    if (e.type == PointType::kHopf) {
-      // A crossing with vanishing frequency is a real eigenvalue (LP/BP).
-      std::complex<double> lambda = e.lambda_a;
-      s.Psi(PointType::kHopf, d, &lambda);
-      if (std::abs(lambda.imag()) <= s.FrequencyTolerance(d)) continue;
-      // ... and one whose tracked pair is not on the axis there is a real
-      // crossing that the tracking mistook for it.
-      if (std::abs(lambda.real()) > 1e-3 * std::max(std::abs(e.psi_a), std::abs(e.psi_b))) continue;
-    }
-    found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + (d.y - s.current.y).norm()));
-  }
-  std::sort(found.begin(), found.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& [sigma, point] : found) {
+  for (BranchPoint& point : s.StepEvents(next, h, s0)) {
+    // A point found at the very start of this step may be the one found at
+    // the end of the last (or at the start of the branch).
+    if (!branch.special.empty() && s.Duplicate(branch.points[branch.special.back()], point))
+      continue;
     branch.special.push_back(static_cast<int>(branch.points.size()));
     branch.points.push_back(std::move(point));
   }
@@ -594,6 +540,7 @@ void Continuation::Step() {
     branch.message =
         fmt::format("reached the end of the range, {} = {}", branch.parameter_name, next.y[n]);
     branch.points.back().type = PointType::kEnd;
+    s.CheckEndForHopf();
     return;
   }
   // Step adaptation from the corrector's effort.

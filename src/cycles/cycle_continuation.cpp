@@ -518,6 +518,26 @@ struct CycleContinuation::State {
     return events;
   }
 
+  // A fold of cycles is a turn of the parameter: both ends of the step lie
+  // on one side of it, one of them by more than the corrector's accuracy in
+  // the parameter. Where the parameter barely moves (next to a nearly
+  // degenerate Hopf point, say) the sign of its rate is rounding, and a
+  // "fold" there is noise: said as a warning instead.
+  bool ResolvedFold(double mu_fold, double mu_end) {
+    const double before = current.y.parameter - mu_fold, after = mu_end - mu_fold;
+    const double resolution = options.newton_tolerance * std::max(1.0, std::abs(mu_fold));
+    if (Sign(before) == Sign(after) && std::max(std::abs(before), std::abs(after)) > resolution)
+      return true;
+    const std::string warning = fmt::format(
+        "the parameter is stationary to within the corrector's accuracy ({:.1e}) near {} = "
+        "{:.10g}: "
+        "a fold of cycles there, if any, is not resolved (a smaller --cycle-tol helps)",
+        resolution, branch.parameter_name, mu_fold);
+    if (std::find(branch.warnings.begin(), branch.warnings.end(), warning) == branch.warnings.end())
+      branch.warnings.push_back(warning);
+    return false;
+  }
+
   CyclePoint MakePoint(const PointData& d, CyclePointType type, double arclength) const {
     CyclePoint p;
     p.orbit = d.recorded_orbit;
@@ -757,6 +777,8 @@ void CycleContinuation::Step() {
     const auto& [sigma, d] = *located;
     if (e.type == CyclePointType::kNeimarkSacker && !HasUnitCirclePair(d.multipliers, 1e-4))
       continue;  // a neutral saddle (real mu_i mu_j = 1), not a torus bifurcation
+    if (e.type == CyclePointType::kFold && !s.ResolvedFold(d.y.parameter, next->y.parameter))
+      continue;
     const CycleState delta = Combine(d.y, -1.0, s.current.y);
     found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + std::sqrt(s.Weighted(delta, delta))));
   }

@@ -84,6 +84,7 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
           {"origin", branch.origin},
           {"termination", ToString(branch.termination)},
           {"message", branch.message},
+          {"warnings", branch.warnings},
           {"fixed_parameters", ByName(info.parameters, branch.base.p)},
           {"inputs", ByName(info.inputs, branch.base.u)},
           {"conventions",

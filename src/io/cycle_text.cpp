@@ -65,6 +65,7 @@ std::string FormatCycleBranch(const ModelInfo& info, const CycleBranch& branch, 
                       branch.parameter_name, p.parameter, p.period(), Multipliers(p.multipliers));
     }
   }
+  for (const std::string& w : branch.warnings) out += "  warning: " + w + "\n";
   return out;
 }
 

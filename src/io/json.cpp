@@ -87,9 +87,21 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
   }
   json special = json::array();
   for (int i : branch.special) {
-    special.push_back({{"index", i},
-                       {"type", ToString(branch.points[i].type)},
-                       {"parameter", Number(branch.points[i].parameter)}});
+    const BranchPoint& p = branch.points[i];
+    json sp = {{"index", i},
+               {"type", ToString(p.type)},
+               {"parameter", Number(p.parameter)},
+               {"located", p.located}};
+    if (!p.located) {
+      sp["bracket"] = {Number(p.bracket_low), Number(p.bracket_high)};
+      sp["test_function"] = {Number(p.psi_low), Number(p.psi_high)};
+    }
+    if (p.type == PointType::kHopf) {
+      sp["multiplicity"] = p.multiplicity;
+      sp["tangency"] = p.tangency;
+    }
+    if (!p.note.empty()) sp["note"] = p.note;
+    special.push_back(sp);
   }
   return {{"parameter", branch.parameter_name},
           {"termination", ToString(branch.termination)},
@@ -97,40 +109,52 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
           {"fixed_parameters", ByName(info.parameters, branch.base.p)},
           {"inputs", ByName(info.inputs, branch.base.u)},
           {"points", points},
-          {"special_points", special}};
+          {"special_points", special},
+          {"warnings", branch.warnings}};
 }
 
 json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
-  return {{"type", "HB"},
-          {"parameter", h.parameter_name},
-          {"mu_c", Number(h.mu_c)},
-          {"state", ByName(info.states, h.point.x)},
-          {"omega", Number(h.omega)},
-          {"period", Number(h.period())},
-          {"transversality", Number(h.transversality)},
-          {"frequency_rate", Number(h.frequency_rate)},
-          {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
-          {"normalise_component", info.states[h.normalise_component].name},
-          {"r", ByName(info.states, h.r)},
-          {"l", ByName(info.states, h.l)},
-          {"a", ByName(info.states, h.a)},
-          {"b", ByName(info.states, h.b)},
-          {"c1", Complex(h.c1)},
-          {"beta2", Number(h.beta2)},
-          {"l1_kuznetsov", Number(h.l1)},
-          {"mu2", Number(h.mu2)},
-          {"tau2", Number(h.tau2)},
-          {"supercritical", h.supercritical()},
-          {"orbit_side", h.side() > 0 ? "above" : "below"},
-          {"verdict", h.Verdict()},
-          {"conventions",
-           {{"r", "L0 r = i omega r, r_k = 1 for the normalising state"},
-            {"l", "l L0 = i omega l, l r = 1"},
-            {"beta2", "2 Re{2 l Q0(r,a) + l Q0(conj r,b) + (3/4) l C0(r,r,conj r)}"},
-            {"l1_kuznetsov", "Re(c1)/omega with |q| = 1, <p,q> = 1"},
-            {"mu2", "mu - mu_c = mu2 eps^2, mu2 = -beta2/(2 alpha')"},
-            {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
-            {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
+  json j = {{"type", "HB"},
+            {"parameter", h.parameter_name},
+            {"mu_c", Number(h.mu_c)},
+            {"state", ByName(info.states, h.point.x)},
+            {"omega", Number(h.omega)},
+            {"period", Number(h.period())},
+            {"transversality", Number(h.transversality)},
+            {"frequency_rate", Number(h.frequency_rate)},
+            {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
+            {"normalise_component", info.states[h.normalise_component].name},
+            {"normalise_requested", info.states[h.requested_component].name},
+            {"other_unstable_count", h.other_unstable_count},
+            {"other_neutral_count", h.other_neutral_count},
+            {"r", ByName(info.states, h.r)},
+            {"l", ByName(info.states, h.l)},
+            {"a", ByName(info.states, h.a)},
+            {"b", ByName(info.states, h.b)},
+            {"c1", Complex(h.c1)},
+            {"beta2", Number(h.beta2)},
+            {"beta2_scale", Number(h.beta2_scale)},
+            {"l1_kuznetsov", Number(h.l1)},
+            {"criticality", ToString(h.criticality())},
+            {"nearly_degenerate", h.nearly_degenerate()},
+            {"transversal", h.transversal()},
+            {"orbit_stability", ToString(h.orbit_stability())},
+            {"supercritical", h.supercritical()},
+            {"verdict", h.Verdict()},
+            {"conventions",
+             {{"r", "L0 r = i omega r, r_k = 1 for the normalising state"},
+              {"l", "l L0 = i omega l, l r = 1"},
+              {"beta2", "2 Re{2 l Q0(r,a) + l Q0(conj r,b) + (3/4) l C0(r,r,conj r)}"},
+              {"l1_kuznetsov", "Re(c1)/omega with |q| = 1, <p,q> = 1"},
+              {"mu2", "mu - mu_c = mu2 eps^2, mu2 = -beta2/(2 alpha')"},
+              {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
+              {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
+  if (h.predicts_orbits()) {
+    j["mu2"] = Number(h.mu2);
+    j["tau2"] = Number(h.tau2);
+    j["orbit_side"] = h.side() > 0 ? "above" : "below";
+  }
+  return j;
 }
 
 json ToJson(const ModelInfo& info, const FoldNormalForm& f) {

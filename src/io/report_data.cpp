@@ -65,7 +65,9 @@ std::vector<std::string> NormalFormLines(const json& nf) {
   if (nf.contains("mu_c")) lines.push_back(fmt::format("mu_c = {}", value_text(nf["mu_c"])));
   for (const auto& [key, value] : nf.items()) {
     if (key == "mu_c" || key == "type" || key == "parameter" || key == "label" || key == "index" ||
-        key == "branch" || key == "verdict" || key == "normalise_component" || key == "orbit_side")
+        key == "branch" || key == "verdict" || key == "normalise_component" ||
+        key == "orbit_side" || key == "normalise_requested" || key == "beta2_scale" ||
+        key == "transversal" || key == "nearly_degenerate")
       continue;
     const std::string text = value_text(value);
     if (!text.empty()) lines.push_back(fmt::format("{} = {}", key, text));

@@ -121,6 +121,7 @@ std::string FormatBranch(const ModelInfo& info, const Branch& branch, int every)
                                                             : "no",
                        FormatComplex(p.eigenvalues[0], 5));
   }
+  for (const std::string& w : branch.warnings) out += "  warning: " + w + "\n";
   return out;
 }
 
@@ -139,16 +140,31 @@ std::string FormatHopf(const ModelInfo& info, const HopfNormalForm& h, const std
   row(fmt::format("d Im(lambda)/d {}", h.parameter_name), fmt::format("{:.10g}", h.frequency_rate));
   row("noncritical eigenvalues", EigenvalueList(h.noncritical_eigenvalues));
   row(fmt::format("r (r_{} = 1)", info.states[h.normalise_component].name),
-      ComplexVector(info.states, h.r));
+      ComplexVector(info.states, h.r),
+      h.normalise_component == h.requested_component
+          ? ""
+          : fmt::format("(r has no component in {}: normalised on {}, its largest)",
+                        info.states[h.requested_component].name,
+                        info.states[h.normalise_component].name));
   row("l (l r = 1)", ComplexVector(info.states, h.l));
   row("c1", FormatComplex(h.c1, 8), "z' = (lambda + c1 |z|^2) z, x = Re(z r)");
-  row("beta2", fmt::format("{:.10g}", h.beta2),
+  const std::string zero = h.degenerate() ? " (0 within rounding)" : "";
+  row("beta2", fmt::format("{:.10g}{}", h.beta2, zero),
       "2 Re{2 lQ0(r,a) + lQ0(conj r,b) + 3/4 lC0(r,r,conj r)}");
-  row("l1 (Kuznetsov)", fmt::format("{:.10g}", h.l1), "|q| = 1, <p,q> = 1");
-  row("mu2", fmt::format("{:.10g}", h.mu2),
-      fmt::format("{} - {:.6g} = mu2 eps^2", h.parameter_name, h.mu_c));
-  row("tau2", fmt::format("{:.10g}", h.tau2), "T = (2 pi/omega)(1 + tau2 eps^2)");
+  row("l1 (Kuznetsov)", fmt::format("{:.10g}{}", h.l1, zero), "|q| = 1, <p,q> = 1");
+  if (h.predicts_orbits()) {
+    row("mu2", fmt::format("{:.10g}", h.mu2),
+        fmt::format("{} - {:.6g} = mu2 eps^2", h.parameter_name, h.mu_c));
+    row("tau2", fmt::format("{:.10g}", h.tau2), "T = (2 pi/omega)(1 + tau2 eps^2)");
+  }
   row("verdict", h.Verdict());
+  if (!h.predicts_orbits() || h.nearly_degenerate()) {
+    out += h.nearly_degenerate()
+               ? "  predicted orbits: not shown (nearly degenerate: the leading order holds only "
+                 "very close to the Hopf point)\n"
+               : "  predicted orbits: none (the leading-order normal form does not apply here)\n";
+    return out;
+  }
   out += "  predicted orbits (normal form, leading order):\n";
   out += fmt::format("    {:>14} {:>10}", h.parameter_name, "period");
   for (const auto& s : info.states) out += fmt::format(" {:>10}", "amp " + s.name.substr(0, 6));
@@ -198,9 +214,14 @@ std::string FormatSensitivity(const HopfNormalForm& h, const std::vector<HopfSen
       h.parameter_name, h.mu_c, h.beta2);
   out += fmt::format("  {:<12} {:>12} {:>14} {:>14} {:>14}\n", "parameter", "value", "d mu_c/dp",
                      "d beta2/dp", "d2 beta2/dp2");
+  // Undefined entries (no transversal crossing, or beta2 not computable
+  // next to the point) are said, not printed as NaN.
+  auto cell = [](double v, int digits) {
+    return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string("undefined");
+  };
   for (const auto& r : rows)
-    out += fmt::format("  {:<12} {:>12.6g} {:>14.6g} {:>14.6g} {:>14.3g}\n", r.parameter, r.value,
-                       r.dmu_c, r.dbeta2, r.d2beta2);
+    out += fmt::format("  {:<12} {:>12} {:>14} {:>14} {:>14}\n", r.parameter, cell(r.value, 6),
+                       cell(r.dmu_c, 6), cell(r.dbeta2, 6), cell(r.d2beta2, 3));
   out +=
       "  (d mu_c/dp exact; d beta2/dp from Richardson central differences "
       "of the exact beta2)\n";

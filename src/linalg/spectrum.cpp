@@ -39,6 +39,7 @@ Spectrum ComputeSpectrum(const Eigen::MatrixXd& jacobian, bool with_vectors,
     s.left = s.right.partialPivLu().inverse();
   }
   const double scale = std::max(1.0, jacobian.cwiseAbs().rowwise().sum().maxCoeff());
+  s.scale = scale;
   const double tol = zero_tolerance * scale;
   for (int k = 0; k < n; ++k) {
     const double re = s.eigenvalues[k].real();

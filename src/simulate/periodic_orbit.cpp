@@ -54,6 +54,9 @@ SimulatedOrbit SimulatePeriodicOrbit(const ModelPtr& model, const OperatingPoint
 }
 
 OperatingPoint StartNearHopfCycle(const Model& model, const HopfNormalForm& hopf, double mu) {
+  if (!hopf.predicts_orbits())
+    throw InputError(fmt::format("the normal form predicts no orbits at the Hopf point {} = {}: {}",
+                                 hopf.parameter_name, hopf.mu_c, hopf.Verdict()));
   const double eps = hopf.Epsilon(mu);
   if (!std::isfinite(eps))
     throw InputError(fmt::format(

@@ -1,15 +1,8 @@
 // One-parameter continuation of equilibria: pseudo-arclength with a tangent
 // predictor, Newton corrector, adaptive step, and bifurcation detection as
 // events (a test function changes sign over a step, then the zero is located
-// on the branch). The continuation is an iterator over its state; Continue()
-// is the batch loop.
-//
-// Test functions: folds (LP) the parameter component of the tangent; branch
-// points (BP) the determinant of the bordered Jacobian [f_x f_p; t^T]; Hopf
-// points (HB) the real part of each complex eigenvalue, tracked from step to
-// step, with a cubic Hermite check on its exact arclength derivative so that
-// two crossings within one step are not missed. Real eigenvalue pairs
-// summing to zero (neutral saddles) are never reported as Hopf points.
+// on the branch; branch_events.hpp says what is guaranteed). The
+// continuation is an iterator over its state; Continue() is the batch loop.
 #pragma once
 
 #include <Eigen/Dense>
@@ -19,16 +12,12 @@
 #include <vector>
 
 #include "bifctl/continuation/equilibrium.hpp"
+#include "bifctl/continuation/point_type.hpp"
 #include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
 
 namespace bifctl {
-
-enum class PointType { kRegular, kStart, kEnd, kFold, kHopf, kBranchPoint };
-// "", "start", "end", "LP", "HB", "BP"
-std::string ToString(PointType t);
-std::optional<PointType> PointTypeFromString(const std::string& s);
 
 struct ContinuationOptions {
   double initial_step = 0.01;  // ds, in arclength of (x, parameter)
@@ -68,6 +57,21 @@ struct BranchPoint {
   int unstable_count = 0;
   Stability stability = Stability::kStable;
   PointType type = PointType::kRegular;
+  // Special points: `located` when the test function's zero was found to the
+  // location tolerance. Otherwise the event was detected (its test function
+  // changes sign over [bracket_low, bracket_high] in the parameter, from
+  // psi_low to psi_high) but the corrector failed inside the bracket; the
+  // point is then the nearer end and `note` says why.
+  bool located = true;
+  double bracket_low = 0.0, bracket_high = 0.0;
+  double psi_low = 0.0, psi_high = 0.0;
+  // Hopf points: the number of pairs on the imaginary axis at +-i omega
+  // (2 or more: a repeated eigenvalue, non-generic, e.g. by symmetry).
+  int multiplicity = 1;
+  // Hopf points: the real part touches zero without a sign change that
+  // rounding can resolve (two crossings within rounding, or none).
+  bool tangency = false;
+  std::string note;
 };
 
 struct Branch {
@@ -78,6 +82,9 @@ struct Branch {
   std::vector<int> special;  // indices of LP, HB, BP points in `points`
   ContinuationTermination termination = ContinuationTermination::kRunning;
   std::string message;
+  // What detection could not settle (e.g. eigenvalues it could not follow
+  // unambiguously), each said once.
+  std::vector<std::string> warnings;
   // The full operating point of points[index].
   OperatingPoint At(int index) const;
   int CountOf(PointType type) const;
@@ -88,7 +95,10 @@ class Continuation {
   // Solves for the equilibrium at `start` (x is the guess) and starts the
   // branch there. Throws InputError for invalid options, NumericalError when
   // the first equilibrium cannot be found. An initial tangent (n + 1
-  // components) starts along a given direction, e.g. at a branch point.
+  // components) starts along a given direction, e.g. next to a branch point:
+  // the start is then corrected in the hyperplane through `start` normal to
+  // the tangent (not at fixed parameter, which at a pitchfork would fall
+  // back onto the branch point).
   Continuation(ModelPtr model, const OperatingPoint& start, int parameter,
                const ContinuationOptions& options,
                std::optional<Eigen::VectorXd> initial_tangent = std::nullopt);

@@ -101,6 +101,9 @@ struct CycleBranch {
   std::vector<int> special;  // indices of LPC, PD, NS, BP and UZ points
   CycleTermination termination = CycleTermination::kRunning;
   std::string message;
+  // What detection could not settle, each said once (e.g. a fold of cycles
+  // shallower than the corrector's accuracy in the parameter).
+  std::vector<std::string> warnings;
   int CountOf(CyclePointType type) const;
 };
 

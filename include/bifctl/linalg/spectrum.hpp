@@ -19,6 +19,9 @@ struct Spectrum {
   int unstable_count = 0;  // Re > tolerance
   int neutral_count = 0;   // |Re| <= tolerance
   Stability stability = Stability::kStable;
+  // max(1, infinity norm of the Jacobian): the scale of rounding errors in
+  // the eigenvalues (about 1e-16 of it for well-conditioned ones).
+  double scale = 1.0;
 };
 
 // Real parts within `zero_tolerance * max(1, |J|)` of zero count as neutral.
