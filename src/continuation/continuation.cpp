@@ -121,7 +121,7 @@ struct Continuation::State {
   // the update and the residual are below the tolerance, or, next to a
   // singular point (a branch point, where this system is singular and the
   // update cannot shrink below rounding divided by the smallest singular
-  // value), when the residual is at rounding and the updates stop shrinking.
+  // value), when the residual is and the updates stop shrinking.
   std::optional<Eigen::VectorXd> Correct(const Eigen::VectorXd& y_guess, const Eigen::VectorXd& y0,
                                          const Eigen::VectorXd& t0, double sigma, double tolerance,
                                          int max_iterations, int* iterations) const {
@@ -145,9 +145,8 @@ struct Continuation::State {
       const double size = dy.lpNorm<Eigen::Infinity>() / std::max(1.0, y.lpNorm<Eigen::Infinity>());
       const double residual = f.lpNorm<Eigen::Infinity>();
       if (size < tolerance && residual < 1e3 * tolerance) return y;
-      const double floor = 1e-14 * std::max(1.0, M.cwiseAbs().rowwise().sum().maxCoeff()) *
-                           std::max(1.0, y.lpNorm<Eigen::Infinity>());
-      if (residual <= floor && size < 1e-6 && size >= 0.5 * previous_size) return y;
+      if (it >= 2 && residual < 1e3 * tolerance && size < 1e-6 && size >= 0.5 * previous_size)
+        return y;
       previous_size = size;
     }
     return std::nullopt;
