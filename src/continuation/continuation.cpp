@@ -121,7 +121,8 @@ struct Continuation::State {
   // the update and the residual are below the tolerance, or, next to a
   // singular point (a branch point, where this system is singular and the
   // update cannot shrink below rounding divided by the smallest singular
-  // value), when the residual is and the updates stop shrinking.
+  // value), when the residual is within tolerance and the updates stop
+  // shrinking.
   std::optional<Eigen::VectorXd> Correct(const Eigen::VectorXd& y_guess, const Eigen::VectorXd& y0,
                                          const Eigen::VectorXd& t0, double sigma, double tolerance,
                                          int max_iterations, int* iterations) const {
