@@ -1,0 +1,265 @@
+#include "bifctl/twoparam/two_parameter.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <functional>
+#include <memory>
+
+#include "bifctl/linalg/spectrum.hpp"
+#include "bifctl/model/errors.hpp"
+#include "bifctl/twoparam/hopf_curve.hpp"
+
+namespace bifctl {
+
+std::string ToString(CodimOneKind k) { return k == CodimOneKind::kFold ? "LP" : "HB"; }
+
+bool TwoParameterOptions::IsValid(std::string* why) const {
+  if (!(first_min < first_max) || !(second_min < second_max)) {
+    *why = "the ranges of the two parameters must not be empty";
+    return false;
+  }
+  return curve.IsValid(why);
+}
+
+bool TwoParameterCurve::closed() const {
+  return ends.size() == 1 && ends.front().first == CurveTermination::kClosed;
+}
+
+namespace {
+
+using Complex = std::complex<double>;
+
+// The continuation of both halves of a curve from `start`, its points in
+// curve order (the backward half reversed, then the forward half) with the
+// events of both.
+struct Halves {
+  std::vector<CurvePoint> points;
+  std::vector<int> events;
+  std::vector<std::pair<CurveTermination, std::string>> ends;
+};
+
+Halves ContinueBothWays(const std::function<std::unique_ptr<CurveProblem>()>& make_problem,
+                        const Eigen::VectorXd& start, int orient_index, const CurveOptions& options,
+                        const std::function<CurveTestFunctions(CurveProblem*)>& make_tests) {
+  auto first_problem = make_problem();
+  Eigen::VectorXd F;
+  Eigen::MatrixXd J;
+  if (!first_problem->Evaluate(start, &F, &J))
+    throw NumericalError("the defining system of the curve cannot be evaluated at its start");
+  // "Forward" is towards increasing second parameter (or, where the curve
+  // is normal to that axis, along the sum of the components).
+  Eigen::VectorXd orientation = Eigen::VectorXd::Zero(start.size());
+  orientation[orient_index] = 1.0;
+  auto tangent = CurveTangent(J, orientation);
+  if (!tangent) {
+    orientation.setOnes();
+    tangent = CurveTangent(J, orientation);
+  }
+  if (!tangent) throw NumericalError("the curve has no tangent at its start (a singular point)");
+  Halves out;
+  const Curve forward =
+      ContinueCurve(first_problem.get(), start, *tangent, options, make_tests(first_problem.get()));
+  Curve backward;
+  const bool closed = forward.termination == CurveTermination::kClosed;
+  if (!closed) {
+    auto second_problem = make_problem();
+    backward = ContinueCurve(second_problem.get(), start, -*tangent, options,
+                             make_tests(second_problem.get()));
+  }
+  // Backward half reversed, without its start (the forward half's first).
+  const int back = static_cast<int>(backward.points.size());
+  std::vector<int> back_index(back, -1);
+  for (int i = back - 1; i >= 1; --i) {
+    back_index[i] = static_cast<int>(out.points.size());
+    out.points.push_back(backward.points[i]);
+  }
+  for (int e : backward.events) out.events.push_back(back_index[e]);
+  const int offset = static_cast<int>(out.points.size());
+  for (const CurvePoint& p : forward.points) out.points.push_back(p);
+  for (int e : forward.events) out.events.push_back(offset + e);
+  std::sort(out.events.begin(), out.events.end());
+  if (!closed) out.ends.push_back({backward.termination, backward.message});
+  out.ends.push_back({forward.termination, forward.message});
+  // Arclength from the first point of the whole curve.
+  double s = 0.0;
+  for (size_t i = 0; i < out.points.size(); ++i) {
+    if (i > 0) s += (out.points[i].z - out.points[i - 1].z).norm();
+    out.points[i].arclength = s;
+  }
+  return out;
+}
+
+CurveOptions Boxed(const TwoParameterOptions& o, int first_index, int second_index,
+                   const std::string& first, const std::string& second) {
+  CurveOptions c = o.curve;
+  c.bounds.push_back({first_index, o.first_min, o.first_max, first});
+  c.bounds.push_back({second_index, o.second_min, o.second_max, second});
+  return c;
+}
+
+void CheckStart(double value, double lo, double hi, const std::string& name) {
+  if (value < lo || value > hi)
+    throw InputError(fmt::format("the start of the curve, {} = {}, lies outside its range [{}, {}]",
+                                 name, value, lo, hi));
+}
+
+// A pair of the other eigenvalues with opposite sums that is complex: a
+// genuine zero-Hopf or double-Hopf point, not a neutral saddle.
+bool HasImaginaryPair(const Eigen::VectorXcd& others) {
+  const double scale = 1.0 + others.cwiseAbs().maxCoeff();
+  for (int j = 0; j < others.size(); ++j)
+    if (others[j].imag() > 1e-8 * scale && std::abs(others[j].real()) <= 1e-6 * scale) return true;
+  return false;
+}
+
+CodimTwoPoint MakeCodimTwo(CodimTwoType type, int index, const CurvePoint& p) {
+  CodimTwoPoint c;
+  c.type = type;
+  c.index = index;
+  c.located = p.located;
+  c.note = p.note;
+  c.tests = p.tests;
+  return c;
+}
+
+}  // namespace
+
+TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
+                                    ParameterPair parameters, const TwoParameterOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("two-parameter continuation: " + why);
+  const ModelInfo& info = model->info();
+  const int n = info.state_count();
+  TwoParameterCurve curve;
+  curve.kind = CodimOneKind::kFold;
+  curve.parameters = parameters;
+  curve.first_name = info.parameters.at(parameters.first).name;
+  curve.second_name = info.parameters.at(parameters.second).name;
+  CheckStart(at.p[parameters.first], options.first_min, options.first_max, curve.first_name);
+  CheckStart(at.p[parameters.second], options.second_min, options.second_max, curve.second_name);
+  curve.origin = fmt::format("the fold at {} = {:.10g}, {} = {:.10g}", curve.first_name,
+                             at.p[parameters.first], curve.second_name, at.p[parameters.second]);
+  auto make = [&]() -> std::unique_ptr<CurveProblem> {
+    return std::make_unique<FoldCurveProblem>(model, at, parameters, at);
+  };
+  auto tests = [&](CurveProblem* problem) -> CurveTestFunctions {
+    if (!options.detect_codim2) return {};
+    auto* fold = static_cast<FoldCurveProblem*>(problem);
+    return [fold](const Eigen::VectorXd& z, const Eigen::VectorXd&) {
+      return FoldCurveTests(*fold, z);
+    };
+  };
+  FoldCurveProblem packer(model, at, parameters, at);
+  const Halves halves =
+      ContinueBothWays(make, packer.Pack(at), n + 1,
+                       Boxed(options, n, n + 1, curve.first_name, curve.second_name), tests);
+  curve.ends = halves.ends;
+  for (const CurvePoint& p : halves.points) {
+    CurveSample s;
+    s.point = packer.Unpack(p.z);
+    s.first = p.z[n];
+    s.second = p.z[n + 1];
+    s.arclength = p.arclength;
+    const Spectrum spectrum = ComputeSpectrum(StateJacobian(*model, s.point), false);
+    s.eigenvalues = spectrum.eigenvalues;
+    s.unstable_count = spectrum.unstable_count;
+    s.fold = ComputeFoldNormalForm(*model, s.point, parameters.first);
+    curve.points.push_back(std::move(s));
+  }
+  for (int index : halves.events) {
+    const CurvePoint& p = halves.points[index];
+    const CodimTwoType type = kFoldCurveTests[p.event];
+    const OperatingPoint& point = curve.points[index].point;
+    if (type == CodimTwoType::kZeroHopf &&
+        !HasImaginaryPair(OtherEigenvaluesOfFold(curve.points[index].eigenvalues)))
+      continue;  // a neutral saddle: two real eigenvalues +-s, no bifurcation
+    CodimTwoPoint c = MakeCodimTwo(type, index, p);
+    if (type == CodimTwoType::kCusp) {
+      c.coefficients.push_back({"c", ComputeCuspNormalForm(*model, point).c});
+    } else if (type == CodimTwoType::kBogdanovTakens) {
+      const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, point);
+      c.coefficients.push_back({"a", bt.a});
+      c.coefficients.push_back({"b", bt.b});
+    }
+    curve.codim2.push_back(std::move(c));
+  }
+  return curve;
+}
+
+TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
+                                    ParameterPair parameters, const TwoParameterOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("two-parameter continuation: " + why);
+  const ModelInfo& info = model->info();
+  const int n = info.state_count();
+  TwoParameterCurve curve;
+  curve.kind = CodimOneKind::kHopf;
+  curve.parameters = parameters;
+  curve.first_name = info.parameters.at(parameters.first).name;
+  curve.second_name = info.parameters.at(parameters.second).name;
+  const OperatingPoint& at = hopf.point;
+  CheckStart(at.p[parameters.first], options.first_min, options.first_max, curve.first_name);
+  CheckStart(at.p[parameters.second], options.second_min, options.second_max, curve.second_name);
+  curve.origin =
+      fmt::format("the Hopf point at {} = {:.10g}, {} = {:.10g} (omega = {:.8g})", curve.first_name,
+                  at.p[parameters.first], curve.second_name, at.p[parameters.second], hopf.omega);
+  auto make = [&]() -> std::unique_ptr<CurveProblem> {
+    return std::make_unique<HopfCurveProblem>(model, at, parameters, at, hopf.r, hopf.l);
+  };
+  auto tests = [&](CurveProblem* problem) -> CurveTestFunctions {
+    if (!options.detect_codim2) return {};
+    auto* h = static_cast<HopfCurveProblem*>(problem);
+    return [h](const Eigen::VectorXd& z, const Eigen::VectorXd&) { return HopfCurveTests(*h, z); };
+  };
+  HopfCurveProblem packer(model, at, parameters, at, hopf.r, hopf.l);
+  const Halves halves =
+      ContinueBothWays(make, packer.Pack(at, hopf.omega * hopf.omega), n + 1,
+                       Boxed(options, n, n + 1, curve.first_name, curve.second_name), tests);
+  curve.ends = halves.ends;
+  for (const CurvePoint& p : halves.points) {
+    CurveSample s;
+    s.point = packer.Unpack(p.z);
+    s.first = p.z[n];
+    s.second = p.z[n + 1];
+    s.arclength = p.arclength;
+    s.kappa = HopfCurveProblem::Kappa(p.z);
+    const Spectrum spectrum = ComputeSpectrum(StateJacobian(*model, s.point), false);
+    s.eigenvalues = spectrum.eigenvalues;
+    s.unstable_count = spectrum.unstable_count;
+    if (s.kappa > 0) {
+      try {
+        HopfOptions ho;
+        ho.refine = false;
+        ho.normalise_component = hopf.requested_component;
+        s.hopf = ComputeHopfNormalForm(*model, s.point, parameters.first, ho);
+      } catch (const NumericalError& e) {
+        s.note = e.what();
+      }
+    } else {
+      s.note = "a neutral saddle (two real eigenvalues +-s), not a Hopf point";
+    }
+    curve.points.push_back(std::move(s));
+  }
+  for (int index : halves.events) {
+    const CurvePoint& p = halves.points[index];
+    const CodimTwoType type = kHopfCurveTests[p.event];
+    const CurveSample& sample = curve.points[index];
+    if (type == CodimTwoType::kDoubleHopf &&
+        !HasImaginaryPair(OtherEigenvaluesOfHopf(sample.eigenvalues, sample.kappa)))
+      continue;  // the others hold a neutral saddle, no second Hopf pair
+    if (type == CodimTwoType::kZeroHopf && sample.kappa <= 0) continue;
+    CodimTwoPoint c = MakeCodimTwo(type, index, p);
+    if (type == CodimTwoType::kBogdanovTakens) {
+      const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, sample.point);
+      c.coefficients.push_back({"a", bt.a});
+      c.coefficients.push_back({"b", bt.b});
+    } else if (type == CodimTwoType::kGeneralisedHopf) {
+      c.note = "l2 (the second Lyapunov coefficient) needs fifth derivatives, not computed yet";
+    }
+    curve.codim2.push_back(std::move(c));
+  }
+  return curve;
+}
+
+}  // namespace bifctl

@@ -1,0 +1,218 @@
+// Two-parameter curves and their codimension-two points against closed
+// forms: the Bogdanov-Takens and cusp normal forms, the Bautin normal form,
+// decoupled oscillators with a double-Hopf and a zero-Hopf point, HP115.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bifctl/model/builtin.hpp"
+#include "bifctl/twoparam/two_parameter.hpp"
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+using testing::DefaultsWith;
+using testing::ModelFromText;
+
+std::vector<const CodimTwoPoint*> OfType(const TwoParameterCurve& c, CodimTwoType type) {
+  std::vector<const CodimTwoPoint*> out;
+  for (const CodimTwoPoint& p : c.codim2)
+    if (p.type == type) out.push_back(&p);
+  return out;
+}
+
+double Coefficient(const CodimTwoPoint& p, const std::string& name) {
+  for (const auto& [key, value] : p.coefficients)
+    if (key == name) return value;
+  ADD_FAILURE() << "no coefficient " << name;
+  return std::nan("");
+}
+
+TwoParameterOptions Box(double a0, double a1, double b0, double b1, double max_step = 0.05) {
+  TwoParameterOptions o;
+  o.first_min = a0;
+  o.first_max = a1;
+  o.second_min = b0;
+  o.second_max = b1;
+  o.curve.max_step = max_step;
+  return o;
+}
+
+// x' = y, y' = b1 + b2 y + x^2 + s x y with s = -1: a = 1, b = s at the
+// origin. Equilibria (x0, 0) with x0^2 = -b1: the fold curve is b1 = 0, the
+// Hopf curve (b1, b2) = (-x0^2, x0) for x0 < 0.
+constexpr const char* kBogdanovTakens = R"toml(
+[states]
+x = -0.5
+y = 0.0
+[parameters]
+b1 = -0.25
+b2 = -0.5
+[equations]
+x = "y"
+y = "b1 + b2*y + x^2 - x*y"
+)toml";
+
+TEST(TwoParameter, BogdanovTakensPointOnTheHopfCurveWithItsCoefficients) {
+  auto model = ModelFromText(kBogdanovTakens);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, OperatingPoint::Defaults(*model), 1);
+  const TwoParameterCurve c = ContinueHopfCurve(model, h, {0, 1}, Box(-1, 0.5, -1, 1));
+  const auto bt = OfType(c, CodimTwoType::kBogdanovTakens);
+  ASSERT_EQ(bt.size(), 1u);
+  const CurveSample& at = c.points[bt[0]->index];
+  EXPECT_NEAR(at.first, 0.0, 1e-10);
+  EXPECT_NEAR(at.second, 0.0, 1e-10);
+  EXPECT_NEAR(Coefficient(*bt[0], "a"), 1.0, 1e-9);
+  EXPECT_NEAR(Coefficient(*bt[0], "b"), -1.0, 1e-9);
+  for (const CurveSample& p : c.points) {
+    EXPECT_NEAR(p.first, -p.second * p.second, 1e-10);  // b1 = -x0^2, b2 = x0
+    if (p.second < -1e-6) {
+      ASSERT_TRUE(p.hopf.has_value()) << p.note;
+      EXPECT_NEAR(p.hopf->omega, std::sqrt(-2 * p.second), 1e-10);
+    }
+  }
+  EXPECT_TRUE(c.codim2.size() == 1u);
+}
+
+TEST(TwoParameter, BogdanovTakensPointOnTheFoldCurve) {
+  auto model = ModelFromText(kBogdanovTakens);
+  OperatingPoint fold = OperatingPoint::Defaults(*model);
+  fold.x << 0.0, 0.0;
+  fold.p << 0.0, -0.5;
+  const TwoParameterCurve c = ContinueFoldCurve(model, fold, {0, 1}, Box(-1, 1, -1, 1));
+  const auto bt = OfType(c, CodimTwoType::kBogdanovTakens);
+  ASSERT_EQ(bt.size(), 1u);
+  EXPECT_NEAR(c.points[bt[0]->index].second, 0.0, 1e-10);
+  EXPECT_NEAR(Coefficient(*bt[0], "a"), 1.0, 1e-9);
+  EXPECT_NEAR(Coefficient(*bt[0], "b"), -1.0, 1e-9);
+  for (const CurveSample& p : c.points) EXPECT_NEAR(p.first, 0.0, 1e-12);
+  EXPECT_EQ(OfType(c, CodimTwoType::kCusp).size(), 0u);
+  EXPECT_NEAR(c.points.front().second, -1.0, 1e-12);
+  EXPECT_NEAR(c.points.back().second, 1.0, 1e-12);
+}
+
+// x' = b1 + b2 x - x^3: folds on (b1, b2) = (-2 s^3, 3 s^2), a cusp at the
+// origin with c = -1 (y' = -y + x^2 adds nothing to it).
+TEST(TwoParameter, CuspPointWithItsCoefficient) {
+  auto model = ModelFromText(R"toml(
+[states]
+x = 1.0
+y = 1.0
+[parameters]
+b1 = -2.0
+b2 = 3.0
+[equations]
+x = "b1 + b2*x - x^3"
+y = "-y + x^2"
+)toml");
+  const TwoParameterCurve c =
+      ContinueFoldCurve(model, OperatingPoint::Defaults(*model), {0, 1}, Box(-5, 5, -1, 4));
+  const auto cusp = OfType(c, CodimTwoType::kCusp);
+  ASSERT_EQ(cusp.size(), 1u);
+  EXPECT_NEAR(c.points[cusp[0]->index].first, 0.0, 1e-10);
+  EXPECT_NEAR(c.points[cusp[0]->index].second, 0.0, 1e-10);
+  EXPECT_NEAR(Coefficient(*cusp[0], "c"), -1.0, 1e-10);
+  for (const CurveSample& p : c.points) {
+    const double s = p.point.x[0];
+    EXPECT_NEAR(p.first, -2 * s * s * s, 1e-10);
+    EXPECT_NEAR(p.second, 3 * s * s, 1e-10);
+  }
+}
+
+// The Bautin normal form: the Hopf curve mu = 0 for every c, a generalised
+// Hopf point at c = 0, supercritical (beta2 = 2 c < 0) below it.
+TEST(TwoParameter, GeneralisedHopfPointOfTheBautinNormalForm) {
+  auto model = TextModel::LoadFile(testing::SourcePath("tests/models/bautin.toml"));
+  OperatingPoint at = DefaultsWith(*model, "c", -0.5);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, at, 0);
+  const TwoParameterCurve c = ContinueHopfCurve(model, h, {0, 1}, Box(-1, 1, -1, 1, 0.1));
+  const auto gh = OfType(c, CodimTwoType::kGeneralisedHopf);
+  ASSERT_EQ(gh.size(), 1u);
+  EXPECT_NEAR(c.points[gh[0]->index].second, 0.0, 1e-10);
+  EXPECT_NEAR(c.points[gh[0]->index].first, 0.0, 1e-12);
+  for (const CurveSample& p : c.points) {
+    ASSERT_TRUE(p.hopf.has_value());
+    EXPECT_NEAR(p.hopf->beta2, 2 * p.second, 1e-10);
+  }
+}
+
+// Two decoupled oscillators, Re lambda = mu1 and mu2: the Hopf curve of the
+// first is mu1 = 0 and meets the second's at a double-Hopf point (0, 0); a
+// third state z' = mu2 z - z^3 instead gives a zero-Hopf point there.
+TEST(TwoParameter, DoubleHopfAndZeroHopfPointsOfDecoupledSystems) {
+  auto double_hopf = ModelFromText(R"toml(
+[states]
+x1 = 0.0
+y1 = 0.0
+x2 = 0.0
+y2 = 0.0
+[parameters]
+mu1 = 0.0
+mu2 = -0.5
+[equations]
+x1 = "mu1*x1 - y1 - x1*(x1^2 + y1^2)"
+y1 = "x1 + mu1*y1 - y1*(x1^2 + y1^2)"
+x2 = "mu2*x2 - 2*y2 - x2*(x2^2 + y2^2)"
+y2 = "2*x2 + mu2*y2 - y2*(x2^2 + y2^2)"
+)toml");
+  const HopfNormalForm h =
+      ComputeHopfNormalForm(*double_hopf, OperatingPoint::Defaults(*double_hopf), 0);
+  const TwoParameterCurve c = ContinueHopfCurve(double_hopf, h, {0, 1}, Box(-1, 1, -1, 1, 0.1));
+  const auto hh = OfType(c, CodimTwoType::kDoubleHopf);
+  ASSERT_EQ(hh.size(), 1u);
+  EXPECT_NEAR(c.points[hh[0]->index].second, 0.0, 1e-10);
+  EXPECT_EQ(OfType(c, CodimTwoType::kZeroHopf).size(), 0u);
+  auto zero_hopf = ModelFromText(R"toml(
+[states]
+x = 0.0
+y = 0.0
+z = 0.0
+[parameters]
+mu1 = 0.0
+mu2 = -0.5
+[equations]
+x = "mu1*x - y - x*(x^2 + y^2)"
+y = "x + mu1*y - y*(x^2 + y^2)"
+z = "mu2*z - z^3"
+)toml");
+  const HopfNormalForm hz =
+      ComputeHopfNormalForm(*zero_hopf, OperatingPoint::Defaults(*zero_hopf), 0);
+  const TwoParameterCurve cz = ContinueHopfCurve(zero_hopf, hz, {0, 1}, Box(-1, 1, -1, 1, 0.1));
+  const auto zh = OfType(cz, CodimTwoType::kZeroHopf);
+  ASSERT_EQ(zh.size(), 1u);
+  EXPECT_NEAR(cz.points[zh[0]->index].second, 0.0, 1e-10);
+  EXPECT_EQ(OfType(cz, CodimTwoType::kDoubleHopf).size(), 0u);
+}
+
+// HP115 in (alpha, n3): the Hopf point does not move with n3 and beta2 is
+// affine in it (docs/hp115.md), vanishing at n3 = -1.3486: the generalised
+// Hopf point of the paper's finding, where the boundary turns dangerous.
+TEST(TwoParameter, Hp115GeneralisedHopfPointInAlphaAndN3) {
+  auto model = LoadModel("hp115");
+  const int alpha = model->info().ParameterIndex("alpha");
+  const int n3 = model->info().ParameterIndex("n3");
+  const HopfNormalForm h =
+      ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.275), alpha);
+  const TwoParameterCurve c = ContinueHopfCurve(model, h, {alpha, n3}, Box(0, 1, -10, 5, 0.5));
+  const auto gh = OfType(c, CodimTwoType::kGeneralisedHopf);
+  ASSERT_EQ(gh.size(), 1u);
+  // From beta2 at n3 = 0 and -10 (affine): the zero.
+  auto beta2_at = [&](double value) {
+    OperatingPoint at = h.point;
+    at.p[n3] = value;
+    return ComputeHopfNormalForm(*model, at, alpha).beta2;
+  };
+  const double b0 = beta2_at(0.0), b10 = beta2_at(-10.0);
+  EXPECT_NEAR(c.points[gh[0]->index].second, b0 * 10.0 / (b10 - b0), 1e-8);
+  EXPECT_NEAR(c.points[gh[0]->index].first, h.mu_c, 1e-10);
+  for (const CurveSample& p : c.points) {
+    ASSERT_TRUE(p.hopf.has_value());
+    EXPECT_EQ(p.hopf->supercritical(), p.second > c.points[gh[0]->index].second)
+        << p.second << " " << p.hopf->beta2;
+  }
+}
+
+}  // namespace
+}  // namespace bifctl
