@@ -20,6 +20,7 @@
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/expression.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/tape.hpp"
 #include "bifctl/model/values.hpp"
 
@@ -547,6 +548,7 @@ void AircraftLoader::LoadTable(const std::string& name, const toml::node& node,
                        file.lexically_normal().string()),
            static_cast<int>(relative.size()) + 2);
     }
+    RecordInputFile(file.string());
     std::stringstream s;
     s << in.rdbuf();
     const CsvGrid grid = ParseCsvGrid(s.str(), file.lexically_normal().string());
@@ -1219,6 +1221,7 @@ std::shared_ptr<AircraftModel> AircraftModel::LoadFile(const std::string& path,
                                                        const AircraftFileOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "cannot open the aircraft file");
+  RecordInputFile(path);
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string directory = std::filesystem::path(path).parent_path().string();
@@ -1363,6 +1366,7 @@ void AircraftModel::Rhs(const T* x, const T* par, const T* u, T* f) const {
 bool IsAircraftFile(const std::string& path) {
   if (path.ends_with(".aircraft.toml")) return true;
   std::ifstream in(path);
+  if (in) RecordInputFile(path);
   for (std::string line; std::getline(in, line);) {
     const size_t a = line.find_first_not_of(" \t");
     if (a == std::string::npos) continue;

@@ -15,6 +15,7 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 
 namespace bifctl {
 
@@ -107,6 +108,7 @@ std::shared_ptr<const F16Tables> LoadF16Tables(const std::string& directory,
         const std::string path = directory + "/" + name + ".csv";
         std::ifstream in(path);
         if (!in) throw InputError({path, 0, 0}, "cannot read the F-16 data file");
+        RecordInputFile(path);
         std::stringstream s;
         s << in.rdbuf();
         return s.str();

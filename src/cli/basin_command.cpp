@@ -8,7 +8,6 @@
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/simulation_args.hpp"
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/report.hpp"
@@ -48,14 +47,19 @@ class BasinCommand : public Command {
     cmd->add_option("--cluster-tol", cluster_tolerance_,
                     "equilibria and orbits this close (relative) are one attractor")
         ->capture_default_str();
-    cmd->add_option("--boundary", boundary_csv_, "write the estimated boundary as CSV");
+    AddOutputOption(cmd, "--boundary", &boundary_csv_, "write the estimated boundary as CSV");
     AddReportOption(cmd, &report_path_);
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const SimulationSetup setup = PrepareSimulation(args_, sim_);
     const ModelInfo& info = setup.model->base().info();
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    AddOutput(boundary_csv_, "--boundary", &outputs);
+    AddOutput(report_path_, "--report", &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     BasinOptions basin;
     if (samples_ < 0) throw InputError("--samples must not be negative");
     for (const auto& g : grids_) basin.axes.push_back(ParseBasinAxis(info, g, samples_ == 0));
@@ -81,15 +85,18 @@ class BasinCommand : public Command {
     out << fmt::format("  {} runs, {} steps, {:.2f} s\n", r.points.size(), r.stats.accepted_steps,
                        seconds);
     nlohmann::json j = {{"model", ToJson(info)}, {"basin", ToJson(info, r)}};
-    WriteOutputs(args_, j, BasinToCsv(r));
-    if (!boundary_csv_.empty()) WriteFileAtomically(boundary_csv_, BasinBoundaryToCsv(r));
+    StageOutputs(args_, j, BasinToCsv(r), &outputs);
+    if (!boundary_csv_.empty()) outputs.Stage(boundary_csv_, BasinBoundaryToCsv(r));
+    std::string report_line;
     if (!report_path_.empty()) {
       ReportDocument doc{"bifctl basin: " + info.name,
                          fmt::format("basin of {} initial conditions", r.points.size()),
                          {ModelSection(info, setup.problem.start)}};
       doc.sections.push_back(BasinSection(info, r, "basin", ""));
-      WriteCommandReport(report_path_, doc, out);
+      report_line = StageReport(report_path_, doc, &outputs);
     }
+    outputs.Commit();
+    out << report_line;
     return 0;
   }
 

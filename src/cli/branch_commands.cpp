@@ -11,7 +11,6 @@
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/cycle_runner.hpp"
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/report.hpp"
@@ -48,15 +47,25 @@ class BranchCommand : public Command {
     } else {
       cmd->add_flag("--cycles", with_cycles_,
                     "also continue the periodic orbits from every Hopf point (see 'cycles')");
-      cmd->add_option("--cycles-csv", cycles_.csv_path, "write the orbit summary as CSV");
+      AddOutputOption(cmd, "--cycles-csv", &cycles_.csv_path,
+                      "write the orbit summary as CSV (with --cycles)");
       AddCycleOptions(cmd, &cycles_);
     }
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
+    if (!cycles_.csv_path.empty() && !with_cycles_)
+      throw InputError("--cycles-csv needs --cycles (the orbits it tabulates)");
+    if (!report_path_.empty() && hopf_ && !at_.empty())
+      throw InputError("--report needs a branch (--to); with --at there is only one point");
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    AddOutput(cycles_.csv_path, "--cycles-csv", &outputs);
+    AddOutput(report_path_, "--report", &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     const int parameter = info.ParameterIndex(branch_.parameter);
     const int normalise = normalise_.empty() ? 0 : info.StateIndex(normalise_);
     HopfOptions hopf_options;
@@ -73,7 +82,8 @@ class BranchCommand : public Command {
         out << "\n" << FormatSensitivity(h, rows);
         j["sensitivity"] = ToJson(rows);
       }
-      WriteOutputs(args_, j, "");
+      StageOutputs(args_, j, "", &outputs);
+      outputs.Commit();
       return 0;
     }
     if (branch_.to.empty()) {
@@ -138,9 +148,12 @@ class BranchCommand : public Command {
       out << cycles.text;
       j["cycle_branches"] = cycles.json;
       if (!cycles_.csv_path.empty())
-        WriteFileAtomically(cycles_.csv_path, CycleBranchesToCsv(info, cycles.branches));
+        outputs.Stage(cycles_.csv_path, CycleBranchesToCsv(info, cycles.branches));
     }
-    WriteOutputs(args_, j, BranchToCsv(info, branches.front()));
+    // A branch that stopped early is written too (exit code 1 below): the
+    // JSON says why it stopped.
+    StageOutputs(args_, j, BranchToCsv(info, branches.front()), &outputs);
+    std::string report_line;
     if (!report_path_.empty()) {
       study.cycles = cycles.branches;
       ReportDocument doc{fmt::format("bifctl {}: {}", hopf_ ? "hopf" : "continue", info.name),
@@ -149,8 +162,10 @@ class BranchCommand : public Command {
                          {ModelSection(info, s.at)}};
       for (auto& section : StudySections(study, hopf_ ? "hopf" : "continue"))
         doc.sections.push_back(std::move(section));
-      WriteCommandReport(report_path_, doc, out);
+      report_line = StageReport(report_path_, doc, &outputs);
     }
+    outputs.Commit();
+    out << report_line;
     if (cycles.failed) err << "error: a branch of periodic orbits stopped early\n";
     const Branch& main = branches.front();
     if (main.termination == ContinuationTermination::kStepTooSmall ||

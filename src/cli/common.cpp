@@ -5,7 +5,6 @@
 #include <cctype>
 #include <ostream>
 
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/report.hpp"
 #include "bifctl/model/builtin.hpp"
@@ -22,8 +21,8 @@ void AddCommonOptions(CLI::App* cmd, CommonArgs* a, bool with_csv) {
   cmd->add_option("--set", a->sets, "override a parameter, name=value (angles also as 15deg)");
   cmd->add_option("--x0", a->x0, "initial guess of a state, name=value");
   cmd->add_option("--input", a->inputs, "constant control input, name=value");
-  cmd->add_option("--json", a->json_path, "write the full result as JSON");
-  if (with_csv) cmd->add_option("--csv", a->csv_path, "write a table as CSV");
+  AddOutputOption(cmd, "--json", &a->json_path, "write the full result as JSON (- for stdout)");
+  if (with_csv) AddOutputOption(cmd, "--csv", &a->csv_path, "write a table as CSV (- for stdout)");
 }
 
 double BranchArgs::From(double current) const {
@@ -61,18 +60,43 @@ void AddQuietOption(CLI::App* cmd, bool* quiet) {
   cmd->add_flag("--quiet", *quiet, "no progress bar (none is drawn when stderr is not a terminal)");
 }
 
+CLI::Option* AddOutputOption(CLI::App* cmd, const std::string& name, std::string* path,
+                             const std::string& description) {
+  // An empty value would otherwise mean "not given" and write nothing.
+  const CLI::Validator not_empty(
+      [](std::string& value) {
+        return value.empty() ? std::string(
+                                   "the path is empty (give a file name, or - for standard "
+                                   "output)")
+                             : std::string();
+      },
+      "", "NotEmpty");
+  return cmd->add_option(name, *path, description)->check(not_empty);
+}
+
 void AddReportOption(CLI::App* cmd, std::string* path) {
-  cmd->add_option("--report", *path,
+  AddOutputOption(cmd, "--report", path,
                   "also write the results as an interactive HTML report (one file, opens "
                   "offline)");
 }
 
-void WriteCommandReport(const std::string& path, const ReportDocument& document,
-                        std::ostream& out) {
-  if (path.empty()) return;
-  const size_t bytes = WriteReport(path, document);
-  out << fmt::format("Report: {} ({:.1f} MB, {} plots)\n", path, bytes / 1e6,
-                     PlotIds(document).size());
+void AddOutput(const std::string& path, const std::string& option, OutputFiles* outputs) {
+  if (!path.empty()) outputs->Add(path, option);
+}
+
+std::string StageReport(const std::string& path, const ReportDocument& document,
+                        OutputFiles* outputs) {
+  if (path.empty()) return "";
+  std::string html = RenderReportHtml(document);
+  const std::string line =
+      fmt::format("Report: {} ({:.1f} MB, {} plots)\n", path == "-" ? "standard output" : path,
+                  html.size() / 1e6, PlotIds(document).size());
+  outputs->Stage(path, std::move(html));
+  return line;
+}
+
+std::ostream& SummaryStream(const OutputFiles& outputs, std::ostream& out, std::ostream& err) {
+  return outputs.WritesToStandardOutput() ? err : out;
 }
 
 std::string SafeFileStem(const std::string& name) {
@@ -149,9 +173,15 @@ ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from, do
   return o;
 }
 
-void WriteOutputs(const CommonArgs& a, const nlohmann::json& j, const std::string& csv) {
-  if (!a.json_path.empty()) WriteFileAtomically(a.json_path, j.dump(2) + "\n");
-  if (!a.csv_path.empty()) WriteFileAtomically(a.csv_path, csv);
+void AddOutputs(const CommonArgs& a, OutputFiles* outputs) {
+  AddOutput(a.json_path, "--json", outputs);
+  AddOutput(a.csv_path, "--csv", outputs);
+}
+
+void StageOutputs(const CommonArgs& a, const nlohmann::json& j, const std::string& csv,
+                  OutputFiles* outputs) {
+  if (!a.json_path.empty()) outputs->Stage(a.json_path, j.dump(2) + "\n");
+  if (!a.csv_path.empty()) outputs->Stage(a.csv_path, csv);
 }
 
 }  // namespace bifctl

@@ -12,6 +12,7 @@
 #include "bifctl/io/cycle_text.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 
 namespace bifctl {
 
@@ -173,6 +174,7 @@ CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std
   const ModelInfo& info = s.model->info();
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("--orbit {}: cannot read the file", path));
+  RecordInputFile(path);
   std::string line;
   std::vector<std::string> header;
   int line_number = 0;

@@ -17,6 +17,7 @@
 #include "bifctl/io/report_data.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 
 namespace bifctl {
 namespace {
@@ -43,9 +44,14 @@ class CyclesCommand : public Command {
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
+    RecordInputFile(orbit_path_);  // read later; no output may replace it
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    AddOutput(report_path_, "--report", &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     const int parameter = info.ParameterIndex(branch_.parameter);
     const double from = branch_.From(s.at.p[parameter]);
     const double to = ParseOptionValue(branch_.to, "--to");
@@ -128,7 +134,9 @@ class CyclesCommand : public Command {
     }
     out << report.text;
     j["cycle_branches"] = report.json;
-    WriteOutputs(args_, j, CycleBranchesToCsv(info, report.branches));
+    // Written also when a branch stopped early (exit code 1 below).
+    StageOutputs(args_, j, CycleBranchesToCsv(info, report.branches), &outputs);
+    std::string report_line;
     if (!report_path_.empty()) {
       study.cycles = report.branches;
       ReportDocument doc{"bifctl cycles: " + info.name,
@@ -136,8 +144,10 @@ class CyclesCommand : public Command {
                          {ModelSection(info, s.at)}};
       for (auto& section : StudySections(study, "cycles"))
         doc.sections.push_back(std::move(section));
-      WriteCommandReport(report_path_, doc, out);
+      report_line = StageReport(report_path_, doc, &outputs);
     }
+    outputs.Commit();
+    out << report_line;
     if (report.failed) {
       err << "error: a branch of periodic orbits stopped early (see its message above); the "
              "points computed so far are in the output\n";

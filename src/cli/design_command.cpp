@@ -17,7 +17,6 @@
 #include "bifctl/control/design.hpp"
 #include "bifctl/control/export.hpp"
 #include "bifctl/control/verify.hpp"
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/builtin.hpp"
@@ -79,14 +78,16 @@ class DesignCommand : public Command {
     cmd->add_option("--point", point_, "which special point: HB1 (default), HB2, BP1, ...");
     cmd->add_option("--schedule", schedule_,
                     "gains as functions of a second parameter, NAME=A:B:N");
-    cmd->add_option("--out", out_dir_,
-                    "write closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json");
-    cmd->add_option("--json", args_.json_path, "write the design report as JSON");
+    AddOutputOption(cmd, "--out", &out_dir_,
+                    "write closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json into "
+                    "this directory (made when missing)");
+    AddOutputOption(cmd, "--json", &args_.json_path,
+                    "write the design report as JSON (- for stdout)");
     AddQuietOption(cmd, &quiet_);
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
     const int parameter = info.ParameterIndex(parameter_);
@@ -94,13 +95,26 @@ class DesignCommand : public Command {
     DesignOptions options = MakeDesignOptions(design_, info);
     OperatingPoint guess = s.at;
     const std::string point = point_.empty() ? "HB1" : point_;
+    const bool stationary = point.rfind("BP", 0) == 0;
+    if (!out_dir_.empty() && (stationary || !schedule_.empty())) {
+      throw InputError(fmt::format("--out writes the files of one Hopf design, not with {}",
+                                   stationary ? "--point " + point : "--schedule"));
+    }
+    if (out_dir_ == "-")
+      throw InputError("--out names a directory (for six files), not standard output");
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    if (!out_dir_.empty()) {
+      for (const char* name : kDesignFiles) outputs.Add(DesignFile(name), "--out", true);
+    }
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     if (!from_.empty() || !to_.empty()) {
       guess = FindPoint(s, parameter, point);
     } else if (!near_.empty()) {
       guess.p[parameter] = ParseOptionValue(near_, "--near");
     }
-    if (point.rfind("BP", 0) == 0) return RunStationary(s, guess, options, out);
-    if (!schedule_.empty()) return RunSchedule(s, guess, parameter, options, out);
+    if (stationary) return RunStationary(s, guess, options, &outputs, out);
+    if (!schedule_.empty()) return RunSchedule(s, guess, parameter, options, &outputs, out);
 
     const HopfDesign d = DesignHopfControl(s.model, guess, parameter, options);
     out << fmt::format("Hopf point of {} at {} = {:.12g} (omega = {:.8g}, beta2 = {:.8g}, {})\n",
@@ -111,6 +125,7 @@ class DesignCommand : public Command {
     out << FormatPolynomial(d);
     out << fmt::format("\nTarget beta2 = {:.10g}\n", d.target_beta2);
     if (d.status == DesignStatus::kUnreachable) {
+      // No law: nothing is written, the outputs stay as they were.
       err << "error: " << d.message << "\n";
       return 1;
     }
@@ -137,22 +152,26 @@ class DesignCommand : public Command {
         {"beta2_polynomial", PolynomialJson(d)},
         {"verification",
          {{"mu_c_shift", v.mu_c_shift}, {"beta2_error", v.beta2_error}, {"passed", v.passed()}}}};
+    // Written also when the verification fails (exit code 1 below): design.json
+    // and --json carry the verification's figures.
+    StageOutputs(args_, report, "", &outputs);
     if (!out_dir_.empty()) {
-      std::filesystem::create_directories(out_dir_);
-      const std::string base = out_dir_ + "/";
-      WriteFileAtomically(base + "closed_loop.toml", closed_loop);
-      WriteFileAtomically(base + "law.txt", LawText(d));
-      WriteFileAtomically(base + "law.tex", LawLatex(d));
-      WriteFileAtomically(base + "law.c", LawCFunction(d, info.name));
-      WriteFileAtomically(base + "law.json", LawJson(d).dump(2) + "\n");
-      WriteFileAtomically(base + "design.json", report.dump(2) + "\n");
+      outputs.Stage(DesignFile("closed_loop.toml"), closed_loop);
+      outputs.Stage(DesignFile("law.txt"), LawText(d));
+      outputs.Stage(DesignFile("law.tex"), LawLatex(d));
+      outputs.Stage(DesignFile("law.c"), LawCFunction(d, info.name));
+      outputs.Stage(DesignFile("law.json"), LawJson(d).dump(2) + "\n");
+      outputs.Stage(DesignFile("design.json"), report.dump(2) + "\n");
+    }
+    outputs.Commit();
+    if (!out_dir_.empty()) {
+      const std::string base = DesignFile("");
       out << "\nWrote " << base
           << "{closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json}\n";
       out << "Analyse the closed loop like any model, e.g.\n  bifctl hopf " << base
           << "closed_loop.toml --param " << d.open_loop.parameter_name << " --at "
           << fmt::format("{:.6g}", d.open_loop.mu_c) << "\n";
     }
-    WriteOutputs(args_, report, "");
     if (!v.passed()) {
       err << "error: verification failed: the closed loop does not have the designed "
              "coefficients\n";
@@ -181,8 +200,15 @@ class DesignCommand : public Command {
                                  from, to, count, type, count == 1 ? "" : "s"));
   }
 
+  // The six files of --out, in the order they are written.
+  static constexpr const char* kDesignFiles[] = {
+      "closed_loop.toml", "law.txt", "law.tex", "law.c", "law.json", "design.json"};
+  std::string DesignFile(const std::string& name) const {
+    return (std::filesystem::path(out_dir_) / name).string();
+  }
+
   int RunStationary(const Setup& s, const OperatingPoint& at, const DesignOptions& o,
-                    std::ostream& out) const {
+                    OutputFiles* outputs, std::ostream& out) const {
     const StationaryDesign d = DesignStationaryControl(s.model, at, o);
     const char* name = d.kind == BranchPointKind::kPitchfork ? "beta2" : "beta1";
     out << fmt::format("{} point: {} = {:.10g} open loop, target {:.10g}\n", ToString(d.kind), name,
@@ -191,11 +217,29 @@ class DesignCommand : public Command {
     for (size_t j = 0; j < d.law.inputs.size(); ++j)
       out << "  " << d.law.input_names[j] << " = " << d.law.Formula(static_cast<int>(j)) << "\n";
     out << fmt::format("closed loop {} = {:.10g}\n", name, d.closed_loop_coefficient);
+    json law = json::array();
+    for (size_t j = 0; j < d.law.inputs.size(); ++j)
+      law.push_back(
+          {{"input", d.law.input_names[j]}, {"formula", d.law.Formula(static_cast<int>(j), 17)}});
+    json gains = json::object();
+    for (int k = 0; k < d.law.gains.size(); ++k) gains[d.law.GainName(k)] = d.law.gains[k];
+    StageOutputs(args_,
+                 {{"model", ToJson(s.model->info())},
+                  {"branch_point",
+                   {{"kind", ToString(d.kind)},
+                    {"coefficient", name},
+                    {"open_loop", d.open_loop_coefficient},
+                    {"target", d.target},
+                    {"closed_loop", d.closed_loop_coefficient},
+                    {"gains", gains},
+                    {"law", law}}}},
+                 "", outputs);
+    outputs->Commit();
     return 0;
   }
 
   int RunSchedule(const Setup& s, const OperatingPoint& guess, int parameter,
-                  const DesignOptions& o, std::ostream& out) const {
+                  const DesignOptions& o, OutputFiles* outputs, std::ostream& out) const {
     const size_t eq = schedule_.find('=');
     if (eq == std::string::npos) throw InputError("--schedule expects NAME=A:B:N");
     const int scheduled = s.model->info().ParameterIndex(schedule_.substr(0, eq));
@@ -224,7 +268,8 @@ class DesignCommand : public Command {
       out << "\n";
       rows.push_back({{"value", values[i]}, {"mu_c", d.open_loop.mu_c}, {"law", LawJson(d)}});
     }
-    WriteOutputs(args_, {{"schedule", sd.scheduled_parameter}, {"designs", rows}}, "");
+    StageOutputs(args_, {{"schedule", sd.scheduled_parameter}, {"designs", rows}}, "", outputs);
+    outputs->Commit();
     return 0;
   }
 

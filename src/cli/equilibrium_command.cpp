@@ -18,16 +18,21 @@ class EquilibriumCommand : public Command {
     AddCommonOptions(cmd, &args_, false);
     return cmd;
   }
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     const ModelInfo& info = s.model->info();
     const EquilibriumResult e = SolveEquilibrium(*s.model, s.at);
     out << FormatEquilibrium(info, e);
     if (!e.converged()) {
+      // No equilibrium, nothing to write: the outputs stay as they were.
       err << "error: " << e.message << "\n";
       return 1;
     }
-    WriteOutputs(args_, {{"model", ToJson(info)}, {"equilibrium", ToJson(info, e)}}, "");
+    StageOutputs(args_, {{"model", ToJson(info)}, {"equilibrium", ToJson(info, e)}}, "", &outputs);
+    outputs.Commit();
     return 0;
   }
 

@@ -15,13 +15,18 @@ class InfoCommand : public Command {
   CLI::App* Add(CLI::App& app) override {
     auto* cmd = app.add_subcommand("info", "describe a model");
     cmd->add_option("MODEL", args_.model, "model file or built-in name")->required();
-    cmd->add_option("--json", args_.json_path, "write the description as JSON");
+    AddOutputOption(cmd, "--json", &args_.json_path,
+                    "write the description as JSON (- for stdout)");
     return cmd;
   }
-  int Run(std::ostream& out, std::ostream&) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const ModelPtr model = LoadModel(args_.model);
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     out << FormatModel(*model);
-    WriteOutputs(args_, ToJson(model->info()), "");
+    StageOutputs(args_, ToJson(model->info()), "", &outputs);
+    outputs.Commit();
     return 0;
   }
 

@@ -179,7 +179,8 @@ class ReportCommand : public Command {
     cmd->add_option("--set", args_.sets, "override a parameter, name=value");
     cmd->add_option("--x0", args_.x0, "initial guess of a state, name=value");
     AddBranchOptions(cmd, &branch_, true);
-    cmd->add_option("--out,-o", out_path_, "the HTML file (default: MODEL-report.html)");
+    AddOutputOption(cmd, "--out,-o", &out_path_,
+                    "the HTML file (default: MODEL-report.html; - for stdout)");
     cmd->add_flag("--no-cycles", no_cycles_, "leave out the periodic orbits");
     cmd->add_option("--sim-at", sim_at_,
                     "parameter value of the simulation (default: 10% beside the first Hopf point, "
@@ -196,10 +197,15 @@ class ReportCommand : public Command {
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const auto started = std::chrono::steady_clock::now();
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
+    const std::string out_path =
+        out_path_.empty() ? SafeFileStem(info.name) + "-report.html" : out_path_;
+    OutputFiles outputs(standard_output);
+    outputs.Add(out_path, "--out");
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     const int parameter = info.ParameterIndex(branch_.parameter);
     const double from = branch_.From(s.at.p[parameter]);
     const double to = ParseOptionValue(branch_.to, "--to");
@@ -216,8 +222,6 @@ class ReportCommand : public Command {
       basin_axes.push_back(ParseBasinAxis(info, g, true, "--basin"));
     const double sim_t = sim_t_.empty() ? 0.0 : ParseOptionValue(sim_t_, "--sim-t");
     std::ostream* progress = ProgressStream(branch_.quiet, err);
-    const std::string out_path =
-        out_path_.empty() ? SafeFileStem(info.name) + "-report.html" : out_path_;
     const bool with_design = design_options.has_value();
 
     ReportDocument doc;
@@ -303,14 +307,21 @@ class ReportCommand : public Command {
       failed = failed || !vd.verification.passed();
     }
 
-    const size_t bytes = WriteReport(out_path, doc);
+    // Written also when a branch stopped early or the design did not verify
+    // (exit code 1 below): the report shows what was computed.
+    std::string html = RenderReportHtml(doc);
+    const size_t bytes = html.size();
+    outputs.Stage(out_path, std::move(html));
+    outputs.Commit();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(out_path, ec);
     out << fmt::format("Report: {} ({:.1f} MB, {} plots, {:.2f} s)\n",
-                       ec ? out_path : absolute.string(), bytes / 1e6, PlotIds(doc).size(),
-                       seconds);
+                       out_path == "-" ? "standard output"
+                       : ec            ? out_path
+                                       : absolute.string(),
+                       bytes / 1e6, PlotIds(doc).size(), seconds);
     if (failed) {
       err << "error: a branch stopped early or the design did not verify; the report shows what "
              "was computed\n";

@@ -10,13 +10,13 @@
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/simulation_args.hpp"
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/report.hpp"
 #include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/values.hpp"
 #include "bifctl/simulate/ensemble.hpp"
 
@@ -35,6 +35,7 @@ struct EnsembleTable {
 EnsembleTable ReadEnsemble(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError({path, 0, 0}, "cannot open the ensemble file");
+  RecordInputFile(path);
   EnsembleTable table;
   std::string line;
   int number = 0;
@@ -87,7 +88,7 @@ class SimulateCommand : public Command {
     AddSimulationOptions(cmd, &sim_, true);
     cmd->add_option("--output-step", sim_.output_step,
                     "sample interval of the time history (default: 1000 samples)");
-    cmd->add_option("--events-csv", events_csv_, "write the events as CSV");
+    AddOutputOption(cmd, "--events-csv", &events_csv_, "write the events as CSV");
     cmd->add_flag("--until-settled", until_settled_,
                   "stop as soon as the run is at an equilibrium or on a periodic orbit");
     cmd->add_option("--ensemble", ensemble_,
@@ -97,11 +98,19 @@ class SimulateCommand : public Command {
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     SimulationSetup setup = PrepareSimulation(args_, sim_);
     setup.options.stop_when_settled = until_settled_;
     const ModelInfo& info = setup.model->base().info();
-    if (!ensemble_.empty()) return RunEnsemble(setup, out, err);
+    if (!ensemble_.empty() && !events_csv_.empty())
+      throw InputError("--events-csv is for one run; an ensemble's runs are in --json");
+    RecordInputFile(ensemble_);  // read below; no output may replace it
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    AddOutput(events_csv_, "--events-csv", &outputs);
+    AddOutput(report_path_, "--report", &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
+    if (!ensemble_.empty()) return RunEnsemble(setup, &outputs, out, err);
 
     const SimulationResult r = Simulate(setup.problem, setup.options);
     const IntegratorOptions& io = setup.options.integrator;
@@ -115,6 +124,7 @@ class SimulateCommand : public Command {
     out << fmt::format(": {} steps ({} rejected), {} evaluations\n", r.stats.accepted_steps,
                        r.stats.rejected_steps, r.stats.rhs_evaluations);
     if (r.failed()) {
+      // The run did not finish: nothing is written, the outputs stay as they were.
       err << "error: " << r.message << "\n";
       return 1;
     }
@@ -139,21 +149,25 @@ class SimulateCommand : public Command {
 
     json j = {{"model", ToJson(info)}, {"simulation", ToJson(info, r, true)}};
     j["simulation"]["method"] = ToString(io.method);
-    WriteOutputs(args_, j, SamplesToCsv(setup.problem, r));
+    StageOutputs(args_, j, SamplesToCsv(setup.problem, r), &outputs);
+    std::string report_line;
     if (!report_path_.empty()) {
       ReportDocument doc{
           "bifctl simulate: " + info.name,
           fmt::format("simulate from t = {} to {}", setup.options.t0, setup.options.t_end),
           {ModelSection(info, setup.problem.start)}};
       doc.sections.push_back(SimulationSection(info, r, "simulation", "Simulation", ""));
-      WriteCommandReport(report_path_, doc, out);
+      report_line = StageReport(report_path_, doc, &outputs);
     }
-    if (!events_csv_.empty()) WriteFileAtomically(events_csv_, EventsToCsv(info, r));
+    if (!events_csv_.empty()) outputs.Stage(events_csv_, EventsToCsv(info, r));
+    outputs.Commit();
+    out << report_line;
     return 0;
   }
 
  private:
-  int RunEnsemble(const SimulationSetup& setup, std::ostream& out, std::ostream& err) {
+  int RunEnsemble(const SimulationSetup& setup, OutputFiles* outputs, std::ostream& out,
+                  std::ostream& err) {
     const ModelInfo& info = setup.model->base().info();
     const EnsembleTable table = ReadEnsemble(ensemble_);
     struct Target {
@@ -220,7 +234,9 @@ class SimulateCommand : public Command {
                            r.steady_state.message);
     }
     if (results.size() > 20) out << fmt::format("  ... {} more\n", results.size() - 20);
-    WriteOutputs(args_, {{"model", ToJson(info)}, {"runs", runs}}, csv);
+    // Written also when some runs failed (exit code 1 below): each run says how it ended.
+    StageOutputs(args_, {{"model", ToJson(info)}, {"runs", runs}}, csv, outputs);
+    std::string report_line;
     if (!report_path_.empty()) {
       ReportTable table;
       table.header = {"run", "steady state", "verdict", "t final"};
@@ -232,8 +248,10 @@ class SimulateCommand : public Command {
                          fmt::format("simulate --ensemble {}: {} runs", ensemble_, results.size()),
                          {ModelSection(info, setup.problem.start),
                           ReportSection{"ensemble", "Ensemble", {table}}}};
-      WriteCommandReport(report_path_, doc, out);
+      report_line = StageReport(report_path_, doc, outputs);
     }
+    outputs->Commit();
+    out << report_line;
     if (failed > 0) {
       err << fmt::format("error: {} of {} runs failed numerically\n", failed, results.size());
       return 1;

@@ -45,11 +45,14 @@ class TrimCommand : public Command {
     return cmd;
   }
 
-  int Run(std::ostream& out, std::ostream& err) override {
+  int Run(std::ostream& standard_output, std::ostream& err) override {
     const auto condition = TrimConditionFromString(condition_);
     if (!condition) throw InputError("--condition: '" + condition_ + "' (level, turn, spin, roll)");
     options_.condition = *condition;
     const ModelPtr aircraft = LoadModel(args_.model);
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
     auto trim = std::make_shared<TrimModel>(aircraft, options_);
     const ModelInfo& info = trim->info();
     OperatingPoint at = OperatingPoint::Defaults(*trim);
@@ -159,7 +162,8 @@ class TrimCommand : public Command {
       }
       j["sweep"] = ToJson(info, branch);
     }
-    WriteOutputs(args_, j, csv);
+    StageOutputs(args_, j, csv, &outputs);
+    outputs.Commit();
     return 0;
   }
 

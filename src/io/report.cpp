@@ -4,7 +4,6 @@
 
 #include <cctype>
 
-#include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/report_assets.hpp"
 
 namespace bifctl {
@@ -226,12 +225,6 @@ std::string RenderReportHtml(const ReportDocument& document) {
   html += kBootScript;
   html += "</script>\n</body>\n</html>\n";
   return html;
-}
-
-size_t WriteReport(const std::string& path, const ReportDocument& document) {
-  const std::string html = RenderReportHtml(document);
-  WriteFileAtomically(path, html);
-  return html.size();
 }
 
 }  // namespace bifctl

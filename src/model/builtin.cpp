@@ -8,6 +8,7 @@
 #include "bifctl/aircraft/f16.hpp"
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/text_model.hpp"
 
 namespace bifctl {
@@ -152,6 +153,7 @@ ModelPtr LoadModel(const std::string& name_or_path) {
                                                        "model (built-in: {})",
                                                        names));
   }
+  RecordInputFile(name_or_path);  // no output of the run may replace it (io/output_files.hpp)
   // Aircraft files (docs/aircraft-files.md) are TOML too, with an [aircraft] table.
   if (IsAircraftFile(name_or_path)) return AircraftModel::LoadFile(name_or_path);
   return TextModel::LoadFile(name_or_path);

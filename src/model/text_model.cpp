@@ -11,6 +11,7 @@
 
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/gradient.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/values.hpp"
 
 namespace bifctl {
@@ -419,6 +420,7 @@ std::shared_ptr<TextModel> TextModel::LoadString(const std::string& text,
 std::shared_ptr<TextModel> TextModel::LoadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "cannot open the model file");
+  RecordInputFile(path);
   std::stringstream buffer;
   buffer << in.rdbuf();
   return LoadString(buffer.str(), path);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/values.hpp"
 
 namespace bifctl {
@@ -89,6 +90,7 @@ std::vector<double> Signal::Breakpoints() const {
 TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column) {
   std::ifstream in(path);
   if (!in) throw InputError({path, 0, 0}, "cannot open the time series file");
+  RecordInputFile(path);
   std::string line;
   int line_number = 0;
   std::vector<std::string> header;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bifctl/continuation/continuation.hpp"
+#include "bifctl/io/output_files.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
 
@@ -53,13 +54,27 @@ std::ostream* ProgressStream(bool quiet, std::ostream& err);
 // --quiet (no progress bar), for commands without the branch options.
 void AddQuietOption(CLI::App* cmd, bool* quiet);
 
+// An option naming an output file: its value must not be empty ("-" is
+// standard output). Outputs are registered with an OutputFiles before the
+// run computes and committed together at its end (io/output_files.hpp).
+CLI::Option* AddOutputOption(CLI::App* cmd, const std::string& name, std::string* path,
+                             const std::string& description);
+
 // --report FILE: also write the results as a self-contained HTML report.
 void AddReportOption(CLI::App* cmd, std::string* path);
 
-// Writes `document` to `path` (when not empty) as an HTML report and says
-// where on `out`.
+// Registers `path` given to `option` with `outputs` when it is not empty.
+void AddOutput(const std::string& path, const std::string& option, OutputFiles* outputs);
+
+// Stages `document` as the HTML report at `path` (when not empty); returns
+// the line that says where it goes and how large it is ("" without a report).
 struct ReportDocument;
-void WriteCommandReport(const std::string& path, const ReportDocument& document, std::ostream& out);
+std::string StageReport(const std::string& path, const ReportDocument& document,
+                        OutputFiles* outputs);
+
+// Where the readable summary goes: `out`, or `err` when an output goes to
+// standard output (so that `bifctl ... --json - | jq .` works).
+std::ostream& SummaryStream(const OutputFiles& outputs, std::ostream& out, std::ostream& err);
 
 // A file name from a model name: letters, digits, '-', '_' and '.' kept,
 // everything else '_' (model names are free text).
@@ -77,7 +92,10 @@ Setup PrepareModel(const CommonArgs& args);
 
 ContinuationOptions MakeContinuationOptions(const BranchArgs& args, double from, double to);
 
-// Writes --json and --csv (atomically) once everything is computed.
-void WriteOutputs(const CommonArgs& args, const nlohmann::json& json, const std::string& csv);
+// Registers --json and --csv (those given) with `outputs`.
+void AddOutputs(const CommonArgs& args, OutputFiles* outputs);
+// Stages --json and --csv (those given).
+void StageOutputs(const CommonArgs& args, const nlohmann::json& json, const std::string& csv,
+                  OutputFiles* outputs);
 
 }  // namespace bifctl

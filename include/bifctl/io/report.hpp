@@ -67,8 +67,4 @@ std::vector<std::string> PlotIds(const ReportDocument& document);
 // The complete HTML page with plotly.js inlined.
 std::string RenderReportHtml(const ReportDocument& document);
 
-// Renders and writes the page atomically (atomic_file.hpp); returns its size
-// in bytes.
-size_t WriteReport(const std::string& path, const ReportDocument& document);
-
 }  // namespace bifctl
