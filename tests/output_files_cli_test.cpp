@@ -72,6 +72,8 @@ pid_t Spawn(const std::vector<std::string>& args, const ChildOptions& options, i
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::umask(options.umask);
+    const rlimit no_core{0, 0};  // SIGQUIT must not leave core files
+    ::setrlimit(RLIMIT_CORE, &no_core);
     if (options.file_size_limit != RLIM_INFINITY) {
       const rlimit limit{options.file_size_limit, options.file_size_limit};
       ::setrlimit(RLIMIT_FSIZE, &limit);
@@ -385,6 +387,98 @@ TEST_F(OutputFilesCli, PartialResultWithExitOneWritesEveryOutput) {
   EXPECT_NE(Read(Path("o.csv")).find("\n1,1,"), std::string::npos);
 }
 
+// A branch that stops early (the corrector fails where sqrt(mu) ends at
+// mu = 0): exit code 1, and every output written with the points computed.
+TEST_F(OutputFilesCli, BranchStoppedEarlyExitsOneAndWritesEveryOutput) {
+  const std::string model = Write(
+      "sqrt.toml", "[states]\nx = 1\n[parameters]\nmu = 1\n[equations]\nx = \"x - sqrt(mu)\"\n");
+  const Outcome r = Run({"continue", model, "--param", "mu", "--from", "1", "--to", "-1", "--json",
+                         Path("o.json"), "--csv", Path("o.csv"), "--report", Path("r.html")});
+  EXPECT_EQ(r.exit_code(), 1) << r.err;
+  EXPECT_NE(r.err.find("the branch stopped early"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(Read(Path("o.json")));
+  EXPECT_EQ(j["branches"][0]["termination"], "step_too_small");
+  EXPECT_EQ(Read(Path("o.csv")).rfind("index,type,mu,x", 0), 0u);
+  EXPECT_TRUE(fs::is_regular_file(Path("r.html")));
+}
+
+// No result (Newton does not converge): nothing written, the existing
+// output left as it was.
+TEST_F(OutputFilesCli, FailureWithoutAResultLeavesTheOutputsAsTheyWere) {
+  const std::string model =
+      Write("noroot.toml", "[states]\nx = 0.5\n[equations]\nx = \"x^2 + 1\"\n");
+  const std::string existing = Write("o.json", "previous");
+  const Outcome r = Run({"equilibrium", model, "--json", existing});
+  EXPECT_EQ(r.exit_code(), 1) << r.err;
+  EXPECT_EQ(Read(existing), "previous");
+  EXPECT_EQ(Temporaries(), 0);
+}
+
+// Files read after the outputs are registered are recorded up front (or
+// when read, before the outputs are): none of them can be an output.
+TEST_F(OutputFilesCli, EveryInputFileOfTheRunIsRefusedAsAnOutput) {
+  const std::string orbit = Write("orbit.csv", "t,beta,p,r,phi\n");
+  const std::string runs = Write("runs.csv", "alpha\n0.2\n");
+  const std::string gust = Write("gust.csv", "t,dCn\n0,0\n1,0.001\n");
+  const std::vector<std::vector<std::string>> cases = {
+      {"cycles", "hp115", "--param", "alpha", "--to", "0.5", "--orbit", orbit, "--csv", orbit},
+      {"simulate", "hp115", "--t", "1", "--ensemble", runs, "--json", runs},
+      {"simulate", "hp115", "--t", "1", "--input", "dCn=csv:" + gust, "--csv", gust},
+  };
+  const std::vector<std::string> originals = {Read(orbit), Read(runs), Read(gust)};
+  for (const auto& args : cases) {
+    const Outcome r = Run(args);
+    EXPECT_EQ(r.exit_code(), 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("is an input of this run"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(Read(orbit), originals[0]);
+  EXPECT_EQ(Read(runs), originals[1]);
+  EXPECT_EQ(Read(gust), originals[2]);
+}
+
+// Output options a run could not fill are refused before it computes,
+// instead of being ignored.
+TEST_F(OutputFilesCli, OutputsARunCannotWriteAreRefused) {
+  const std::string model = Write("pitchfork.toml",
+                                  "[states]\nx = 0.0\n[parameters]\nmu = 0.0\n[inputs]\nu = 0\n"
+                                  "[equations]\nx = \"mu*x - x^3 + u\"\n");
+  const std::string runs = Write("runs.csv", "alpha\n0.2\n");
+  struct Case {
+    std::vector<std::string> args;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {With(kBranch, {"--cycles-csv", Path("out")}), "--cycles-csv needs --cycles"},
+      {{"hopf", "hp115", "--param", "alpha", "--at", "0.275", "--report", Path("out")},
+       "--report needs a branch"},
+      {{"simulate", "hp115", "--t", "1", "--ensemble", runs, "--events-csv", Path("out")},
+       "--events-csv is for one run"},
+      {{"design", model, "--param", "mu", "--point", "BP1", "--input", "u", "--measure", "x",
+        "--terms", "cubic", "--target-beta2", "-4", "--out", Path("out")},
+       "--out writes the files of one Hopf design, not with --point BP1"},
+      {{"design", "hp115", "--param", "alpha", "--near", "0.275", "--input", "dCn", "--measure",
+        "beta", "--terms", "cubic", "--target-beta2", "-10.22", "--out", "-"},
+       "--out names a directory"},
+  };
+  for (const Case& c : cases) {
+    const Outcome r = Run(c.args);
+    EXPECT_EQ(r.exit_code(), 2) << c.args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_FALSE(fs::exists(Path("out")));
+  }
+  // A branch-point design writes its JSON (it was silently dropped).
+  const Outcome r =
+      Run({"design", model, "--param", "mu", "--point", "BP1", "--input", "u", "--measure", "x",
+           "--terms", "cubic", "--target-beta2", "-4", "--json", Path("bp.json")});
+  ASSERT_EQ(r.exit_code(), 0) << r.err;
+  const auto j = nlohmann::json::parse(Read(Path("bp.json")));
+  EXPECT_EQ(j["branch_point"]["kind"], "pitchfork");
+  EXPECT_NEAR(j["branch_point"]["open_loop"].get<double>(), -2.0, 1e-12);
+  EXPECT_NEAR(j["branch_point"]["gains"]["K_u_x3"].get<double>(), -1.0, 1e-12);  // 2 K = -2
+  EXPECT_NEAR(j["branch_point"]["closed_loop"].get<double>(), -4.0, 1e-12);
+}
+
 // The run blocks opening a FIFO that has no reader: every regular output's
 // temporary is complete, nothing is renamed yet. A signal then must leave
 // no temporary and no output.
@@ -411,9 +505,10 @@ TEST_P(SignalDuringCommit, RemovesTheTemporariesAndEndsByTheSignal) {
   EXPECT_TRUE(fs::is_fifo(Path("pipe.csv")));
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, SignalDuringCommit, ::testing::Values(SIGINT, SIGTERM),
+INSTANTIATE_TEST_SUITE_P(Signals, SignalDuringCommit,
+                         ::testing::Values(SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM");
+                           return std::string(sigabbrev_np(info.param));
                          });
 
 TEST_F(OutputFilesCli, TemporaryLeftBySigkillIsRemovedByTheNextRun) {

@@ -4,11 +4,15 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <climits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -266,7 +270,8 @@ TEST_F(OutputFilesTest, AnInputOfTheRunIsNeverAnOutput) {
   }
   // Recorded after the output was added (read while computing): Commit
   // checks again, and nothing is written.
-  const std::string later = Write("later.csv", "t,x\n");
+  static int repeat = 0;  // the registry lives as long as the process: a fresh name each time
+  const std::string later = Write("later" + std::to_string(repeat++) + ".csv", "t,x\n");
   OutputFiles outputs(stdout_);
   outputs.Add(later, "--csv");
   RecordInputFile(later);
@@ -337,6 +342,86 @@ TEST_F(OutputFilesTest, StaleTemporariesOfDeadProcessesAreRemoved) {
   outputs.Commit();
   EXPECT_FALSE(fs::exists(dead));
   EXPECT_TRUE(fs::exists(alive));
+}
+
+TEST_F(OutputFilesTest, StaleTemporaryOfAnotherUserIsLeftAlone) {
+  if (::geteuid() != 0) GTEST_SKIP() << "not root: cannot make a file of another user";
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_EQ(::waitpid(child, nullptr, 0), child);
+  const std::string theirs = Write(".bifctl-tmp." + std::to_string(child) + ".0", "theirs");
+  ASSERT_EQ(::chown(theirs.c_str(), 65534, 65534), 0);
+  OutputFiles outputs(stdout_);
+  outputs.Add(Path("out.json"), "--json");
+  outputs.Stage(Path("out.json"), "{}");
+  outputs.Commit();
+  EXPECT_TRUE(fs::exists(theirs));
+}
+
+TEST_F(OutputFilesTest, SocketIsRefused) {
+  const std::string path = Path("socket");
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un address = {};
+  address.sun_family = AF_UNIX;
+  ASSERT_LT(path.size(), sizeof address.sun_path);
+  std::strcpy(address.sun_path, path.c_str());
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  OutputFiles outputs(stdout_);
+  EXPECT_NE(InputErrorOf([&] { outputs.Add(path, "--json"); }).find("is a socket"),
+            std::string::npos);
+  ::close(fd);
+}
+
+// As root every permission check passes except on a read-only file system
+// (a tmpfs mounted read-only here); as another user, a directory without
+// write permission.
+TEST_F(OutputFilesTest, UnwritableDirectoryOrFileIsRefused) {
+  const std::string locked = Path("locked");
+  fs::create_directories(locked);
+  std::ofstream(locked + "/old.json") << "old";
+  bool mounted = false;
+  if (::geteuid() == 0) {
+    if (::mount("tmpfs", locked.c_str(), "tmpfs", 0, "size=64k") != 0)
+      GTEST_SKIP() << "root, and cannot mount a tmpfs to make read-only: " << std::strerror(errno);
+    mounted = true;
+    std::ofstream(locked + "/old.json") << "old";
+    ASSERT_EQ(::mount("tmpfs", locked.c_str(), nullptr, MS_REMOUNT | MS_RDONLY, "size=64k"), 0)
+        << std::strerror(errno);
+  } else {
+    ASSERT_EQ(::chmod(locked.c_str(), 0555), 0);
+  }
+  OutputFiles outputs(stdout_);
+  const std::string new_file = InputErrorOf([&] { outputs.Add(locked + "/new.json", "--json"); });
+  const std::string old_file = InputErrorOf([&] { outputs.Add(locked + "/old.json", "--csv"); });
+  EXPECT_NE(new_file.find("cannot create a file in '" + locked + "'"), std::string::npos)
+      << new_file;
+  EXPECT_NE(old_file.find("cannot replace it"), std::string::npos) << old_file;
+  if (mounted) {
+    ::umount(locked.c_str());
+  } else {
+    ::chmod(locked.c_str(), 0755);
+  }
+}
+
+// Streams written before a failure cannot be taken back; the message says
+// which, and no regular output changes.
+TEST_F(OutputFilesTest, FailureAfterAStreamNamesTheStreamAlreadyWritten) {
+  const std::string existing = Write("existing.csv", "previous");
+  OutputFiles outputs(stdout_);
+  outputs.Add(existing, "--csv");
+  outputs.Add("-", "--json");
+  outputs.Add("/dev/full", "--report");
+  outputs.Stage(existing, "replacement");
+  outputs.Stage("-", "{}\n");
+  outputs.Stage("/dev/full", "<html>");
+  const std::string why = InputErrorOf([&] { outputs.Commit(); });
+  EXPECT_NE(why.find("no regular output file was changed (already written through: --json -)"),
+            std::string::npos)
+      << why;
+  EXPECT_EQ(stdout_.str(), "{}\n");
+  EXPECT_EQ(Read(existing), "previous");
+  EXPECT_EQ(Temporaries(), 0);
 }
 
 TEST(OutputTargetTest, ToString) {

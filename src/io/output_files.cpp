@@ -510,9 +510,14 @@ void OutputFiles::CheckAgainstInputsAndOthers(const Output& o, size_t index) con
   }
   if (o.null_device) return;
   for (const InputFile& in : RecordedInputFiles()) {
-    const bool same_inode = o.exists && in.has_identity &&
-                            static_cast<uint64_t>(o.st.st_dev) == in.device &&
-                            static_cast<uint64_t>(o.st.st_ino) == in.inode;
+    // By inode only while the input is still there: a removed input's inode
+    // may since belong to another file.
+    struct stat now;
+    const bool same_inode =
+        o.exists && in.has_identity && static_cast<uint64_t>(o.st.st_dev) == in.device &&
+        static_cast<uint64_t>(o.st.st_ino) == in.inode && ::stat(in.path.c_str(), &now) == 0 &&
+        static_cast<uint64_t>(now.st_dev) == in.device &&
+        static_cast<uint64_t>(now.st_ino) == in.inode;
     if (same_inode || (!o.canonical.empty() && o.canonical == in.path)) {
       throw InputError(
           fmt::format("{}: is an input of this run ({}); an output never replaces an input",
