@@ -88,8 +88,8 @@ TEST_F(CliTest, InfoAndEquilibrium) {
 TEST_F(CliTest, HelpListsEveryCommandAndEachCommandKeepsItsOptions) {
   Result r = RunBifctl("--help");
   ASSERT_EQ(r.exit_code, 0);
-  for (const char* name : {"info", "equilibrium", "continue", "hopf", "cycles", "simulate", "basin",
-                           "design", "trim", "report"})
+  for (const char* name : {"info", "equilibrium", "continue", "hopf", "curve", "map", "cycles",
+                           "simulate", "basin", "design", "trim", "report"})
     EXPECT_NE(r.output.find(std::string("  ") + name), std::string::npos) << name;
   r = RunBifctl("cycles --help");
   ASSERT_EQ(r.exit_code, 0);

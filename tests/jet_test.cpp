@@ -57,5 +57,36 @@ TEST(Jet, Atan2MatchesBothQuadrants) {
   }
 }
 
+// Five directions, all equal to 1: the top coefficient is the fifth
+// derivative. tan's in closed form: (1 + t^2)(16 + 120 t^2 + 120 t^4).
+Jet<double, 5> Seeded(double x0) {
+  Jet<double, 5> x(x0);
+  for (int k = 0; k < 5; ++k) x[1 << k] = 1.0;
+  return x;
+}
+
+TEST(Jet, FifthDerivativesOfTheSeriesFunctions) {
+  const double x0 = 0.3, t = std::tan(x0);
+  EXPECT_NEAR(tan(Seeded(x0)).top(), (1 + t * t) * (16 + 120 * t * t + 120 * t * t * t * t), 1e-12);
+  // Identities through functions computed by different means: every
+  // derivative of the composition is exact to rounding.
+  const auto x = Seeded(x0);
+  const Jet<double, 5> checks[] = {sin(asin(x)) - x,
+                                   cos(acos(x)) - x,
+                                   tan(atan(x)) - x,
+                                   sqrt(x) * sqrt(x) - x,
+                                   tanh(x) * cosh(x) - sinh(x),
+                                   tan(x) * cos(x) - sin(x)};
+  for (const auto& c : checks)
+    for (int m = 0; m < 32; ++m) EXPECT_NEAR(c[m], 0.0, 1e-12) << m;
+  // Up to three directions the closed forms of before are used: equal to
+  // the bit to the fifth-order jet's lower coefficients? Not required; to
+  // rounding, yes.
+  Jet<double, 3> y(x0);
+  for (int k = 0; k < 3; ++k) y[1 << k] = 1.0;
+  EXPECT_NEAR(asin(y).top(), asin(x)[7], 1e-13);
+  EXPECT_NEAR(atan(y).top(), atan(x)[7], 1e-13);
+}
+
 }  // namespace
 }  // namespace bifctl

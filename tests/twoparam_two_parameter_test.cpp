@@ -132,6 +132,7 @@ TEST(TwoParameter, GeneralisedHopfPointOfTheBautinNormalForm) {
   ASSERT_EQ(gh.size(), 1u);
   EXPECT_NEAR(c.points[gh[0]->index].second, 0.0, 1e-10);
   EXPECT_NEAR(c.points[gh[0]->index].first, 0.0, 1e-12);
+  EXPECT_NEAR(Coefficient(*gh[0], "l2"), 4 * -1.0, 1e-9);  // d = -1
   for (const CurveSample& p : c.points) {
     ASSERT_TRUE(p.hopf.has_value());
     EXPECT_NEAR(p.hopf->beta2, 2 * p.second, 1e-10);
@@ -207,11 +208,70 @@ TEST(TwoParameter, Hp115GeneralisedHopfPointInAlphaAndN3) {
   const double b0 = beta2_at(0.0), b10 = beta2_at(-10.0);
   EXPECT_NEAR(c.points[gh[0]->index].second, b0 * 10.0 / (b10 - b0), 1e-8);
   EXPECT_NEAR(c.points[gh[0]->index].first, h.mu_c, 1e-10);
+  EXPECT_NEAR(Coefficient(*gh[0], "l1"), 0.0, 1e-8);
+  EXPECT_TRUE(std::isfinite(Coefficient(*gh[0], "l2")));
   for (const CurveSample& p : c.points) {
     ASSERT_TRUE(p.hopf.has_value());
     EXPECT_EQ(p.hopf->supercritical(), p.second > c.points[gh[0]->index].second)
         << p.second << " " << p.hopf->beta2;
   }
+}
+
+// The Bautin normal form at its generalised Hopf point: l2 = 4 d exactly
+// (x = Re z, y = Im z, |q| = 1); and the same for z' = (mu + i) z + i e
+// |z|^2 z + d |z|^4 z (G21 = 4 i e: purely imaginary, which enters h21 and
+// h31) after the near-identity change of coordinates x = u + a u^2,
+// y = v + b u v, which brings in quadratic, cubic, fourth- and fifth-order
+// terms of every kind but leaves the normal form as it is.
+TEST(TwoParameter, SecondLyapunovCoefficientOfTheBautinNormalForm) {
+  for (double d : {-1.0, 0.5}) {
+    auto model = TextModel::LoadFile(testing::SourcePath("tests/models/bautin.toml"));
+    OperatingPoint at = DefaultsWith(*model, "c", 0.0);
+    at.p[model->info().ParameterIndex("d")] = d;
+    const GeneralisedHopfNormalForm g = ComputeGeneralisedHopfNormalForm(*model, at);
+    EXPECT_NEAR(g.omega, 1.0, 1e-14);
+    EXPECT_NEAR(g.l1, 0.0, 1e-14);
+    EXPECT_NEAR(g.l2, 4 * d, 1e-12) << d;
+    auto transformed = ModelFromText(fmt::format(R"toml(
+[states]
+u = 0.0
+v = 0.0
+[parameters]
+mu = 0.0
+d = {}
+e = 0.6
+a = 0.7
+b = -1.3
+[definitions]
+x = "u + a*u^2"
+y = "v + b*u*v"
+rho2 = "x^2 + y^2"
+g = "mu + d*rho2^2"
+w = "1 + e*rho2"
+xdot = "g*x - w*y"
+ydot = "w*x + g*y"
+udot = "xdot/(1 + 2*a*u)"
+[equations]
+u = "udot"
+v = "(ydot - b*v*udot)/(1 + b*u)"
+)toml",
+                                                 d));
+    const GeneralisedHopfNormalForm t =
+        ComputeGeneralisedHopfNormalForm(*transformed, OperatingPoint::Defaults(*transformed));
+    EXPECT_NEAR(t.l1, 0.0, 1e-12) << d;
+    EXPECT_NEAR(t.g21.imag(), 4 * 0.6, 1e-10) << d;
+    EXPECT_NEAR(t.l2, 4 * d, 1e-10) << d;
+  }
+}
+
+// Where l1 != 0, the GH normal form's l1 is the Hopf normal form's.
+TEST(TwoParameter, FirstLyapunovCoefficientAgreesWithTheHopfNormalForm) {
+  auto model = LoadModel("hp115");
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.275),
+                                                 model->info().ParameterIndex("alpha"));
+  const GeneralisedHopfNormalForm g = ComputeGeneralisedHopfNormalForm(*model, h.point);
+  EXPECT_NEAR(g.l1, h.l1, 1e-12 * std::abs(h.l1));
+  EXPECT_NEAR(g.omega, h.omega, 1e-12);
 }
 
 }  // namespace

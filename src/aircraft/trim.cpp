@@ -253,6 +253,10 @@ void TrimModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const Compl
                          ComplexJet3* f) const {
   impl_->Residual(x, p, u, f);
 }
+void TrimModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                         ComplexJet5* f) const {
+  impl_->Residual(x, p, u, f);
+}
 
 std::vector<std::string> TrimModel::EquationText() const {
   const Impl& m = *impl_;

@@ -35,6 +35,10 @@ void ClosedLoopModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const
                                ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
 }
+void ClosedLoopModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                               ComplexJet5* f) const {
+  EvaluateGeneric(x, p, u, f);
+}
 
 WashoutModel::WashoutModel(ModelPtr open_loop, std::vector<int> filtered_states, double d)
     : open_loop_(std::move(open_loop)),
@@ -82,6 +86,10 @@ void WashoutModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f
 }
 void WashoutModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                             ComplexJet3* f) const {
+  EvaluateGeneric(x, p, u, f);
+}
+void WashoutModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                            ComplexJet5* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 

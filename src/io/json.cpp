@@ -8,20 +8,30 @@ namespace bifctl {
 
 using nlohmann::json;
 
-namespace {
+json JsonNumber(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-// NaN and Inf are not JSON; they become null.
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json Complex(std::complex<double> z) {
-  return {{"re", Number(z.real())}, {"im", Number(z.imag())}};
+json JsonComplex(std::complex<double> z) {
+  return {{"re", JsonNumber(z.real())}, {"im", JsonNumber(z.imag())}};
 }
 
-json ComplexList(const Eigen::VectorXcd& v) {
+json JsonComplexList(const Eigen::VectorXcd& v) {
   json a = json::array();
-  for (int i = 0; i < v.size(); ++i) a.push_back(Complex(v[i]));
+  for (int i = 0; i < v.size(); ++i) a.push_back(JsonComplex(v[i]));
   return a;
 }
+
+json JsonByName(const std::vector<Symbol>& symbols, const Eigen::VectorXd& v) {
+  json o = json::object();
+  for (size_t i = 0; i < symbols.size() && i < static_cast<size_t>(v.size()); ++i)
+    o[symbols[i].name] = JsonNumber(v[i]);
+  return o;
+}
+
+namespace {
+
+json Number(double v) { return JsonNumber(v); }
+json Complex(std::complex<double> z) { return JsonComplex(z); }
+json ComplexList(const Eigen::VectorXcd& v) { return JsonComplexList(v); }
 
 template <class Vector>
 json ByName(const std::vector<Symbol>& symbols, const Vector& v) {

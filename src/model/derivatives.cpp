@@ -57,6 +57,20 @@ Eigen::VectorXcd TopCoefficient(const Model& model, const OperatingPoint& at,
   return out;
 }
 
+// Four and five directions: the complex fifth-order jet.
+template <int K>
+Eigen::VectorXcd HighCoefficient(const Model& model, const OperatingPoint& at,
+                                 const std::array<const Direction*, K>& d) {
+  std::array<const Direction*, 5> all{};
+  static const Direction kZero;
+  for (int k = 0; k < 5; ++k) all[k] = k < K ? d[k] : &kZero;
+  const auto f = EvaluateJets<ComplexJet5, 5>(model, at, all);
+  Eigen::VectorXcd out(f.size());
+  const int mask = (1 << K) - 1;
+  for (size_t i = 0; i < f.size(); ++i) out[i] = f[i][mask];
+  return out;
+}
+
 }  // namespace
 
 OperatingPoint OperatingPoint::Defaults(const Model& model) {
@@ -151,6 +165,16 @@ Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const 
 Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
                             const Direction& d2, const Direction& d3) {
   return TopCoefficient<3>(model, at, {&d1, &d2, &d3});
+}
+
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3, const Direction& d4) {
+  return HighCoefficient<4>(model, at, {&d1, &d2, &d3, &d4});
+}
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3, const Direction& d4,
+                            const Direction& d5) {
+  return HighCoefficient<5>(model, at, {&d1, &d2, &d3, &d4, &d5});
 }
 
 Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,

@@ -447,6 +447,10 @@ void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const Compl
                          ComplexJet3* f) const {
   EvaluateGeneric(x, p, u, f);
 }
+void TextModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                         ComplexJet5* f) const {
+  EvaluateGeneric(x, p, u, f);
+}
 
 bool TextModel::EvaluateJacobian(const double* x, const double* p, const double* u, int parameter,
                                  double* f, double* jacobian) const {

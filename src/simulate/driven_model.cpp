@@ -136,6 +136,10 @@ void DrivenModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const Com
                            ComplexJet3* f) const {
   EvaluateAt(x, p, u, BaseTime(p[time_index_]), f);
 }
+void DrivenModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                           ComplexJet5* f) const {
+  EvaluateAt(x, p, u, BaseTime(p[time_index_]), f);
+}
 
 void DrivenModel::EvaluateOutputs(const double* x, const double* p, const double* u,
                                   double* y) const {

@@ -126,5 +126,7 @@ template Dual ModelExpression::Evaluate(const Dual*, const Dual*, const Dual*) c
 template Jet2 ModelExpression::Evaluate(const Jet2*, const Jet2*, const Jet2*) const;
 template ComplexJet3 ModelExpression::Evaluate(const ComplexJet3*, const ComplexJet3*,
                                                const ComplexJet3*) const;
+template ComplexJet5 ModelExpression::Evaluate(const ComplexJet5*, const ComplexJet5*,
+                                               const ComplexJet5*) const;
 
 }  // namespace bifctl

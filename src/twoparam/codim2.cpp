@@ -185,4 +185,78 @@ BogdanovTakensNormalForm ComputeBogdanovTakensNormalForm(const Model& model,
   return bt;
 }
 
+GeneralisedHopfNormalForm ComputeGeneralisedHopfNormalForm(const Model& model,
+                                                           const OperatingPoint& at) {
+  const Eigen::MatrixXd J = StateJacobian(model, at);
+  const int n = static_cast<int>(J.rows());
+  const Spectrum s = ComputeSpectrum(J);
+  int k = -1;
+  for (int j = 0; j < n; ++j) {
+    if (s.eigenvalues[j].imag() <= 0) continue;
+    if (k < 0 || std::abs(s.eigenvalues[j].real()) < std::abs(s.eigenvalues[k].real())) k = j;
+  }
+  if (k < 0) throw NumericalError("no complex eigenvalue pair: not a generalised Hopf point");
+  GeneralisedHopfNormalForm g;
+  g.omega = s.eigenvalues[k].imag();
+  const Complex iw(0.0, g.omega);
+  g.q = s.right.col(k).normalized();
+  // <p, q> = conj(p)^T q = 1 with conj(p)^T A = i omega conj(p)^T: conj(p)
+  // is a multiple of the left eigenvector row.
+  const Eigen::VectorXcd left = s.left.row(k).transpose();
+  const Complex lq = (left.array() * g.q.array()).sum();
+  g.p = (left / lq).conjugate();
+  auto dir = [](const Eigen::VectorXcd& v) { return Direction::State(v); };
+  auto B = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b)));
+  };
+  auto C = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
+    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c)));
+  };
+  auto D = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
+               const Eigen::VectorXcd& d) {
+    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c), dir(d)));
+  };
+  auto E = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
+               const Eigen::VectorXcd& d, const Eigen::VectorXcd& e) {
+    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c), dir(d), dir(e)));
+  };
+  auto inner = [&](const Eigen::VectorXcd& v) { return g.p.dot(v); };  // conj(p)^T v
+  const Eigen::MatrixXcd A = J.cast<Complex>();
+  const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(n, n);
+  auto solve = [&](Complex shift, const Eigen::VectorXcd& rhs) {
+    return Eigen::VectorXcd((shift * I - A).partialPivLu().solve(rhs));
+  };
+  const Eigen::VectorXcd& q = g.q;
+  const Eigen::VectorXcd qb = q.conjugate();
+  const Eigen::VectorXcd h20 = solve(2.0 * iw, B(q, q));
+  const Eigen::VectorXcd h11 = solve(0.0, B(q, qb));  // -A^-1 B(q, conj q)
+  const Eigen::VectorXcd h20b = h20.conjugate();
+  const Eigen::VectorXcd n21 = C(q, q, qb) + B(qb, h20) + 2.0 * B(q, h11);
+  g.g21 = inner(n21);
+  const Eigen::VectorXcd h30 = solve(3.0 * iw, C(q, q, q) + 3.0 * B(q, h20));
+  // (i omega - A) h21 = n21 - G21 q with <p, h21> = 0: the bordered system.
+  Eigen::MatrixXcd K = Eigen::MatrixXcd::Zero(n + 1, n + 1);
+  K.topLeftCorner(n, n) = iw * I - A;
+  K.topRightCorner(n, 1) = q;
+  K.bottomLeftCorner(1, n) = g.p.adjoint();
+  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n + 1);
+  rhs.head(n) = n21 - g.g21 * q;
+  const Eigen::VectorXcd h21 = K.partialPivLu().solve(rhs).head(n);
+  const Eigen::VectorXcd h21b = h21.conjugate();
+  const Eigen::VectorXcd h31 =
+      solve(2.0 * iw, D(q, q, q, qb) + 3.0 * C(q, q, h11) + 3.0 * C(q, qb, h20) +
+                          3.0 * B(h20, h11) + B(qb, h30) + 3.0 * B(q, h21) - 3.0 * g.g21 * h20);
+  const Eigen::VectorXcd h22 =
+      solve(0.0, D(q, q, qb, qb) + 4.0 * C(q, qb, h11) + C(qb, qb, h20) + C(q, q, h20b) +
+                     2.0 * B(h11, h11) + 2.0 * B(q, h21b) + 2.0 * B(qb, h21) + B(h20b, h20));
+  g.g32 = inner(E(q, q, q, qb, qb) + D(q, q, q, h20b) + 3.0 * D(q, qb, qb, h20) +
+                6.0 * D(q, q, qb, h11) + C(qb, qb, h30) + 3.0 * C(q, q, h21b) +
+                6.0 * C(q, qb, h21) + 3.0 * C(q, h20b, h20) + 6.0 * C(q, h11, h11) +
+                6.0 * C(qb, h20, h11) + 2.0 * B(qb, h31) + 3.0 * B(q, h22) + B(h20b, h30) +
+                3.0 * B(h21b, h20) + 6.0 * B(h11, h21));
+  g.l1 = g.g21.real() / (2.0 * g.omega);
+  g.l2 = g.g32.real() / (12.0 * g.omega);
+  return g;
+}
+
 }  // namespace bifctl

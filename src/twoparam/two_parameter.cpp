@@ -255,7 +255,9 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
       c.coefficients.push_back({"a", bt.a});
       c.coefficients.push_back({"b", bt.b});
     } else if (type == CodimTwoType::kGeneralisedHopf) {
-      c.note = "l2 (the second Lyapunov coefficient) needs fifth derivatives, not computed yet";
+      const GeneralisedHopfNormalForm gh = ComputeGeneralisedHopfNormalForm(*model, sample.point);
+      c.coefficients.push_back({"l1", gh.l1});
+      c.coefficients.push_back({"l2", gh.l2});
     }
     curve.codim2.push_back(std::move(c));
   }

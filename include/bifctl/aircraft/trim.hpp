@@ -59,6 +59,8 @@ class TrimModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override;
   // The trim conditions, one equation per line.
   std::vector<std::string> EquationText() const override;
 

@@ -40,5 +40,7 @@ std::unique_ptr<Command> MakeBasinCommand();
 std::unique_ptr<Command> MakeDesignCommand();
 std::unique_ptr<Command> MakeTrimCommand();
 std::unique_ptr<Command> MakeReportCommand();
+std::unique_ptr<Command> MakeCurveCommand();
+std::unique_ptr<Command> MakeMapCommand();
 
 }  // namespace bifctl

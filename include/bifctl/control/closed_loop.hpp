@@ -23,6 +23,8 @@ class ClosedLoopModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override;
   const FeedbackLaw& law() const { return law_; }
 
  private:
@@ -46,6 +48,8 @@ class WashoutModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override;
   const std::vector<int>& filtered_states() const { return filtered_; }
   int open_loop_state_count() const { return n_; }
   // The equilibrium of the augmented model for an open-loop equilibrium x:

@@ -14,6 +14,14 @@
 
 namespace bifctl {
 
+// NaN and Inf are not JSON: they become null (the writers avoid them; this
+// is the last guard).
+nlohmann::json JsonNumber(double v);
+nlohmann::json JsonComplex(std::complex<double> z);
+nlohmann::json JsonComplexList(const Eigen::VectorXcd& v);
+// {"name": value, ...} for the states or parameters.
+nlohmann::json JsonByName(const std::vector<Symbol>& symbols, const Eigen::VectorXd& v);
+
 nlohmann::json ToJson(const ModelInfo& info);
 nlohmann::json ToJson(const ModelInfo& info, const EquilibriumResult& e);
 nlohmann::json ToJson(const ModelInfo& info, const Branch& branch);

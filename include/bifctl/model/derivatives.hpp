@@ -52,12 +52,19 @@ Eigen::VectorXd ParameterDerivative(const Model& model, const OperatingPoint& at
 // f_u, n x m.
 Eigen::MatrixXd InputJacobian(const Model& model, const OperatingPoint& at);
 
-// D^K f [d_1, ..., d_K] for K = 1, 2, 3 (complex directions allowed).
+// D^K f [d_1, ..., d_K] for K = 1, ..., 5 (complex directions allowed; four
+// and five directions take the complex fifth-order jet, about 25 times the
+// work of one evaluation of f per operation).
 Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1);
 Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
                             const Direction& d2);
 Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
                             const Direction& d2, const Direction& d3);
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3, const Direction& d4);
+Eigen::VectorXcd Derivative(const Model& model, const OperatingPoint& at, const Direction& d1,
+                            const Direction& d2, const Direction& d3, const Direction& d4,
+                            const Direction& d5);
 
 // Taylor forms in the state: Q0(a, b) = (1/2) D2f[a, b],
 // C0(a, b, c) = (1/6) D3f[a, b, c].

@@ -30,6 +30,10 @@ class GenericModel : public Model {
                 ComplexJet3* f) const override {
     self().Rhs(x, p, u, f);
   }
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override {
+    self().Rhs(x, p, u, f);
+  }
   bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
                         double* jacobian) const override {
     const ModelInfo& i = info();

@@ -111,6 +111,68 @@ std::array<double, K + 1> Coefficients(F derivative) {
   return d;
 }
 
+// Univariate Taylor series c[0] + c[1] t + ... + c[K] t^K (real), for the
+// coefficients of the functions whose derivatives have no short closed form
+// at every order (tan, tanh, sqrt, asin, acos, atan) in jets of more than
+// three directions.
+template <int K>
+using Series = std::array<double, K + 1>;
+
+template <int K>
+Series<K> Multiply(const Series<K>& a, const Series<K>& b) {
+  Series<K> c{};
+  for (int k = 0; k <= K; ++k)
+    for (int j = 0; j <= k; ++j) c[k] += a[j] * b[k - j];
+  return c;
+}
+
+template <int K>
+Series<K> Divide(const Series<K>& a, const Series<K>& b) {
+  Series<K> c{};
+  for (int k = 0; k <= K; ++k) {
+    double v = a[k];
+    for (int j = 1; j <= k; ++j) v -= b[j] * c[k - j];
+    c[k] = v / b[0];
+  }
+  return c;
+}
+
+// a^e for a[0] > 0, from a y' = e a' y.
+template <int K>
+Series<K> Power(const Series<K>& a, double e) {
+  Series<K> y{};
+  y[0] = std::pow(a[0], e);
+  for (int k = 1; k <= K; ++k) {
+    double v = 0.0;
+    for (int j = 1; j <= k; ++j) v += (e * j - (k - j)) * a[j] * y[k - j];
+    y[k] = v / (k * a[0]);
+  }
+  return y;
+}
+
+// The antiderivative with the given constant term.
+template <int K>
+Series<K> Integrate(const Series<K>& a, double constant) {
+  Series<K> c{};
+  c[0] = constant;
+  for (int k = 1; k <= K; ++k) c[k] = a[k - 1] / k;
+  return c;
+}
+
+// The series of x0 + t, and of a function from its derivatives at x0.
+template <int K>
+Series<K> Variable(double x0) {
+  Series<K> s{};
+  s[0] = x0;
+  if constexpr (K >= 1) s[1] = 1.0;
+  return s;
+}
+
+template <int K, class F>
+Series<K> FromDerivatives(F derivative) {
+  return Coefficients<K>(derivative);
+}
+
 }  // namespace jet_detail
 
 template <class T, int K>
@@ -153,37 +215,145 @@ BIFCTL_JET_UNARY(cos, [x](int k) {
 })
 BIFCTL_JET_UNARY(sinh, [x](int k) { return (k % 2) ? std::cosh(x) : std::sinh(x); })
 BIFCTL_JET_UNARY(cosh, [x](int k) { return (k % 2) ? std::sinh(x) : std::cosh(x); })
-BIFCTL_JET_UNARY(tan, [x](int k) {
-  const double t = std::tan(x), s = 1.0 + t * t;
-  const double v[4] = {t, s, 2.0 * t * s, s * (2.0 + 6.0 * t * t)};
-  return v[k];
-})
-BIFCTL_JET_UNARY(tanh, [x](int k) {
-  const double t = std::tanh(x), s = 1.0 - t * t;
-  const double v[4] = {t, s, -2.0 * t * s, s * (6.0 * t * t - 2.0)};
-  return v[k];
-})
-BIFCTL_JET_UNARY(sqrt, [x](int k) {
-  const double s = std::sqrt(x);
-  const double v[4] = {s, 0.5 / s, -0.25 / (s * x), 0.375 / (s * x * x)};
-  return v[k];
-})
-BIFCTL_JET_UNARY(asin, [x](int k) {
-  const double w = 1.0 - x * x, s = std::sqrt(w);
-  const double v[4] = {std::asin(x), 1.0 / s, x / (w * s), (1.0 + 2.0 * x * x) / (w * w * s)};
-  return v[k];
-})
-BIFCTL_JET_UNARY(acos, [x](int k) {
-  const double w = 1.0 - x * x, s = std::sqrt(w);
-  const double v[4] = {std::acos(x), -1.0 / s, -x / (w * s), -(1.0 + 2.0 * x * x) / (w * w * s)};
-  return v[k];
-})
-BIFCTL_JET_UNARY(atan, [x](int k) {
-  const double w = 1.0 + x * x;
-  const double v[4] = {std::atan(x), 1.0 / w, -2.0 * x / (w * w),
-                       (6.0 * x * x - 2.0) / (w * w * w)};
-  return v[k];
-})
+// tan, tanh, sqrt, asin, acos, atan: closed forms of the first three
+// derivatives (as before, so that jets of up to three directions round the
+// same as ever), Taylor series arithmetic for jets of more directions.
+namespace jet_detail {
+
+template <int K>
+Series<K> SinSeries(double x) {
+  return FromDerivatives<K>([x](int k) {
+    const double v[4] = {std::sin(x), std::cos(x), -std::sin(x), -std::cos(x)};
+    return v[k % 4];
+  });
+}
+template <int K>
+Series<K> CosSeries(double x) {
+  return FromDerivatives<K>([x](int k) {
+    const double v[4] = {std::cos(x), -std::sin(x), -std::cos(x), std::sin(x)};
+    return v[k % 4];
+  });
+}
+template <int K>
+Series<K> SinhSeries(double x) {
+  return FromDerivatives<K>([x](int k) { return (k % 2) ? std::cosh(x) : std::sinh(x); });
+}
+template <int K>
+Series<K> CoshSeries(double x) {
+  return FromDerivatives<K>([x](int k) { return (k % 2) ? std::sinh(x) : std::cosh(x); });
+}
+// 1 -+ (x + t)^2.
+template <int K>
+Series<K> OneMinusSquare(double x, double sign) {
+  const Series<K> t = Variable<K>(x);
+  Series<K> s = Multiply<K>(t, t);
+  for (double& c : s) c *= sign;
+  s[0] += 1.0;
+  return s;
+}
+
+}  // namespace jet_detail
+
+template <class T, int K>
+Jet<T, K> tan(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(a, jet_detail::Coefficients<K>([x](int k) {
+                              const double t = std::tan(x), s = 1.0 + t * t;
+                              const double v[4] = {t, s, 2.0 * t * s, s * (2.0 + 6.0 * t * t)};
+                              return v[k];
+                            }));
+  } else {
+    return jet_detail::Lift(
+        a, jet_detail::Divide<K>(jet_detail::SinSeries<K>(x), jet_detail::CosSeries<K>(x)));
+  }
+}
+
+template <class T, int K>
+Jet<T, K> tanh(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(a, jet_detail::Coefficients<K>([x](int k) {
+                              const double t = std::tanh(x), s = 1.0 - t * t;
+                              const double v[4] = {t, s, -2.0 * t * s, s * (6.0 * t * t - 2.0)};
+                              return v[k];
+                            }));
+  } else {
+    return jet_detail::Lift(
+        a, jet_detail::Divide<K>(jet_detail::SinhSeries<K>(x), jet_detail::CoshSeries<K>(x)));
+  }
+}
+
+template <class T, int K>
+Jet<T, K> sqrt(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(
+        a, jet_detail::Coefficients<K>([x](int k) {
+          const double s = std::sqrt(x);
+          const double v[4] = {s, 0.5 / s, -0.25 / (s * x), 0.375 / (s * x * x)};
+          return v[k];
+        }));
+  } else {
+    return jet_detail::Lift(a, jet_detail::Power<K>(jet_detail::Variable<K>(x), 0.5));
+  }
+}
+
+template <class T, int K>
+Jet<T, K> asin(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(a, jet_detail::Coefficients<K>([x](int k) {
+                              const double w = 1.0 - x * x, s = std::sqrt(w);
+                              const double v[4] = {std::asin(x), 1.0 / s, x / (w * s),
+                                                   (1.0 + 2.0 * x * x) / (w * w * s)};
+                              return v[k];
+                            }));
+  } else {
+    // asin' = (1 - x^2)^(-1/2).
+    return jet_detail::Lift(
+        a, jet_detail::Integrate<K>(
+               jet_detail::Power<K>(jet_detail::OneMinusSquare<K>(x, -1.0), -0.5), std::asin(x)));
+  }
+}
+
+template <class T, int K>
+Jet<T, K> acos(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(a, jet_detail::Coefficients<K>([x](int k) {
+                              const double w = 1.0 - x * x, s = std::sqrt(w);
+                              const double v[4] = {std::acos(x), -1.0 / s, -x / (w * s),
+                                                   -(1.0 + 2.0 * x * x) / (w * w * s)};
+                              return v[k];
+                            }));
+  } else {
+    jet_detail::Series<K> rate = jet_detail::Power<K>(jet_detail::OneMinusSquare<K>(x, -1.0), -0.5);
+    for (double& c : rate) c = -c;
+    return jet_detail::Lift(a, jet_detail::Integrate<K>(rate, std::acos(x)));
+  }
+}
+
+template <class T, int K>
+Jet<T, K> atan(const Jet<T, K>& a) {
+  const double x = a.base();
+  if constexpr (K <= 3) {
+    return jet_detail::Lift(a, jet_detail::Coefficients<K>([x](int k) {
+                              const double w = 1.0 + x * x;
+                              const double v[4] = {std::atan(x), 1.0 / w, -2.0 * x / (w * w),
+                                                   (6.0 * x * x - 2.0) / (w * w * w)};
+                              return v[k];
+                            }));
+  } else {
+    // atan' = 1 / (1 + x^2).
+    jet_detail::Series<K> one{};
+    one[0] = 1.0;
+    return jet_detail::Lift(
+        a, jet_detail::Integrate<K>(
+               jet_detail::Divide<K>(one, jet_detail::OneMinusSquare<K>(x, +1.0)), std::atan(x)));
+  }
+}
+
 // |x| = sign(x) x near x != 0; at x = 0 the derivative is taken as 0.
 BIFCTL_JET_UNARY(abs, [x](int k) {
   if (k == 0) return std::abs(x);
@@ -253,9 +423,14 @@ Jet<T, K> max(const Jet<T, K>& a, const Jet<T, K>& b) {
 }
 
 // The scalar types every model evaluates: plain values, first derivatives,
-// real second derivatives, and complex multilinear forms up to third order.
+// real second derivatives, complex multilinear forms up to third order, and
+// up to fifth order (the coefficients of codimension-two points, such as the
+// second Lyapunov coefficient, need fourth and fifth derivatives; a
+// ComplexJet5 gives the mixed derivative over every subset of its five
+// directions at once).
 using Dual = Jet<double, 1>;
 using Jet2 = Jet<double, 2>;
 using ComplexJet3 = Jet<std::complex<double>, 3>;
+using ComplexJet5 = Jet<std::complex<double>, 5>;
 
 }  // namespace bifctl

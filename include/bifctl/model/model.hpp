@@ -58,6 +58,8 @@ class Model {
   virtual void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const = 0;
   virtual void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                         ComplexJet3* f) const = 0;
+  virtual void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                        ComplexJet5* f) const = 0;
 
   // Optional capability: f and its Jacobian d f / d x (n x n) and, when
   // parameter >= 0, d f / d p_parameter as column n (column-major) in one

@@ -40,6 +40,8 @@ class TextModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override;
   bool has_outputs() const override { return !source_.info.outputs.empty(); }
   bool EvaluateJacobian(const double* x, const double* p, const double* u, int parameter, double* f,
                         double* jacobian) const override;

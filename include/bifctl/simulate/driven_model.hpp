@@ -70,6 +70,8 @@ class DrivenModel final : public Model {
   void Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) const override;
   void Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                 ComplexJet3* f) const override;
+  void Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                ComplexJet5* f) const override;
   bool has_outputs() const override { return model_->has_outputs(); }
   void EvaluateOutputs(const double* x, const double* p, const double* u, double* y) const override;
   std::vector<std::string> EquationText() const override { return model_->EquationText(); }

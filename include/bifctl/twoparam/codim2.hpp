@@ -69,4 +69,24 @@ struct BogdanovTakensNormalForm {
 BogdanovTakensNormalForm ComputeBogdanovTakensNormalForm(const Model& model,
                                                          const OperatingPoint& at);
 
+// The generalised Hopf (Bautin) point: the normal form
+//   w' = i omega w + (1/2) G21 w |w|^2 + (1/12) G32 w |w|^4
+// for x = x0 + w q + conj(w q) + ..., with A q = i omega q, |q| = 1,
+// A^T p = -i omega p, <p, q> = conj(p)^T q = 1 (Kuznetsov 1999, SIAM J.
+// Numer. Anal. 36, sec. 3.2; the multilinear forms B, C, D, E = D2f ..
+// D5f from the jets). l1 = Re G21 / (2 omega) is the first Lyapunov
+// coefficient of the Hopf normal form (bifctl's l1, zero at the point) and
+// l2 = Re G32 / (12 omega) the second, with the same division by omega
+// (so that for z' = (mu + i) z + c |z|^2 z + d |z|^4 z, l1 = 2 c and
+// l2 = 4 d).
+struct GeneralisedHopfNormalForm {
+  double omega = 0.0;
+  Eigen::VectorXcd q, p;
+  std::complex<double> g21, g32;
+  double l1 = 0.0, l2 = 0.0;
+};
+// NumericalError when there is no complex pair on the imaginary axis.
+GeneralisedHopfNormalForm ComputeGeneralisedHopfNormalForm(const Model& model,
+                                                           const OperatingPoint& at);
+
 }  // namespace bifctl

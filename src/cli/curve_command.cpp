@@ -1,0 +1,152 @@
+// bifctl curve MODEL --params FIRST,SECOND --range FIRST=A:B --range SECOND=C:D:
+// a sweep in the first parameter at the current value of the second, then
+// the curve of folds or Hopf points through each of its special points (or
+// the one --start names) in both parameters, with codimension-two points.
+#include <fmt/format.h>
+
+#include <ostream>
+
+#include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/cli/command.hpp"
+#include "bifctl/cli/common.hpp"
+#include "bifctl/cli/twoparam_args.hpp"
+#include "bifctl/continuation/continuation.hpp"
+#include "bifctl/io/json.hpp"
+#include "bifctl/io/report.hpp"
+#include "bifctl/io/report_data.hpp"
+#include "bifctl/io/text.hpp"
+#include "bifctl/io/twoparam_output.hpp"
+#include "bifctl/io/twoparam_report.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+namespace {
+
+using nlohmann::json;
+
+class CurveCommand : public Command {
+ public:
+  CLI::App* Add(CLI::App& app) override {
+    CLI::App* cmd = app.add_subcommand(
+        "curve",
+        "continue the folds and Hopf points of a sweep in two parameters, with codimension-two "
+        "points (BT, CP, GH, ZH, HH) and their coefficients");
+    AddCommonOptions(cmd, &args_, true);
+    AddTwoParameterOptions(cmd, &two_);
+    cmd->add_option("--start", start_,
+                    "start only from this special point of the sweep (HB1, LP2, ...; default: "
+                    "every fold and Hopf point)");
+    AddQuietOption(cmd, &quiet_);
+    AddReportOption(cmd, &report_path_);
+    return cmd;
+  }
+
+  int Run(std::ostream& standard_output, std::ostream& err) override {
+    const Setup s = PrepareModel(args_);
+    const ModelInfo& info = s.model->info();
+    OutputFiles outputs(standard_output);
+    AddOutputs(args_, &outputs);
+    AddOutput(report_path_, "--report", &outputs);
+    std::ostream& out = SummaryStream(outputs, standard_output, err);
+    const TwoParameterSetup setup = ParseTwoParameterArgs(info, two_);
+    const ParameterPair pair = setup.parameters;
+    const std::string& first = info.parameters[pair.first].name;
+    const std::string& second = info.parameters[pair.second].name;
+    const double second_value = s.at.p[pair.second];
+    if (second_value < setup.options.second_min || second_value > setup.options.second_max)
+      throw InputError(fmt::format("{} = {} (the sweep's value) lies outside --range {}", second,
+                                   second_value, second));
+
+    OperatingPoint start = s.at;
+    start.p[pair.first] = setup.options.first_min;
+    ContinuationOptions sweep_options;
+    sweep_options.parameter_min = setup.options.first_min;
+    sweep_options.parameter_max = setup.options.first_max;
+    const Branch sweep = Continue(s.model, start, pair.first, sweep_options);
+    out << fmt::format("Model {}\n\nSweep in {} from {} to {} at {} = {}: {} points; {}\n",
+                       info.name, first, setup.options.first_min, setup.options.first_max, second,
+                       second_value, sweep.points.size(), sweep.message);
+    std::vector<TwoParameterCurve> curves;
+    std::vector<std::string> labels;
+    int folds = 0, hopfs = 0;
+    bool chosen = start_.empty();
+    bool early = false;
+    for (int index : sweep.special) {
+      const BranchPoint& p = sweep.points[index];
+      if (p.type != PointType::kFold && p.type != PointType::kHopf) continue;
+      const bool hopf = p.type == PointType::kHopf;
+      const std::string label = fmt::format("{}{}", hopf ? "HB" : "LP", hopf ? ++hopfs : ++folds);
+      if (!start_.empty() && label != start_) continue;
+      chosen = true;
+      out << fmt::format("\n{} at {} = {:.12g}:\n", label, first, p.parameter);
+      if (!p.located) {
+        out << "  not located on the sweep (" << p.note << "): no curve from it\n";
+        continue;
+      }
+      try {
+        const TwoParameterCurve curve =
+            hopf ? ContinueHopfCurve(s.model,
+                                     ComputeHopfNormalForm(*s.model, sweep.At(index), pair.first),
+                                     pair, setup.options)
+                 : ContinueFoldCurve(s.model, sweep.At(index), pair, setup.options);
+        const std::string name = fmt::format("{} curve from {}", ToString(curve.kind), label);
+        out << FormatTwoParameterCurve(info, curve, name, two_.every);
+        for (const auto& [termination, message] : curve.ends)
+          early = early || termination == CurveTermination::kStepTooSmall ||
+                  termination == CurveTermination::kSingular;
+        curves.push_back(curve);
+        labels.push_back(label);
+      } catch (const NumericalError& e) {
+        out << "  no curve: " << e.what() << "\n";
+        early = true;
+      }
+    }
+    if (!chosen)
+      throw InputError(fmt::format("--start {}: the sweep has {} Hopf point(s) and {} fold(s)",
+                                   start_, hopfs, folds));
+    if (curves.empty() && start_.empty()) out << "\nNo fold or Hopf point on the sweep.\n";
+
+    json curve_json = json::array();
+    for (size_t k = 0; k < curves.size(); ++k)
+      curve_json.push_back(ToJson(info, curves[k], labels[k]));
+    const json j = {{"format", "bifctl-curves"},
+                    {"version", 1},
+                    {"model", ToJson(info)},
+                    {"sweep", ToJson(info, sweep)},
+                    {"curves", curve_json}};
+    StageOutputs(args_, j, TwoParameterCurvesToCsv(info, curves, labels), &outputs);
+    std::string report_line;
+    if (!report_path_.empty()) {
+      ReportDocument doc{fmt::format("bifctl curve: {}", info.name),
+                         fmt::format("curve in ({}, {})", first, second),
+                         {ModelSection(info, s.at)}};
+      ReportSection diagram{"two-parameter", "Two-parameter diagram", {}};
+      TwoParameterPicture picture{"", curves};
+      diagram.blocks.push_back(TwoParameterDiagramPlot({picture}, "two-parameter-diagram"));
+      diagram.blocks.push_back(CodimTwoTable(picture));
+      doc.sections.push_back(std::move(diagram));
+      BifurcationStudy study;
+      study.info = info;
+      study.branches = {sweep};
+      for (auto& section : StudySections(study, "sweep", " (the sweep)"))
+        doc.sections.push_back(std::move(section));
+      report_line = StageReport(report_path_, doc, &outputs);
+    }
+    outputs.Commit();
+    out << report_line;
+    return early ? 1 : 0;
+  }
+
+ private:
+  CommonArgs args_;
+  TwoParameterArgs two_;
+  std::string start_;
+  std::string report_path_;
+  bool quiet_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeCurveCommand() { return std::make_unique<CurveCommand>(); }
+
+}  // namespace bifctl
