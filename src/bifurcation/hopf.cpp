@@ -245,6 +245,18 @@ HopfNormalForm ComputeHopfNormalForm(const Model& model, const OperatingPoint& g
         "axis, e.g. by symmetry); the normal form of a simple Hopf point does not apply",
         where, h.omega, repeats + 1));
   }
+  // Next to a double zero (a Bogdanov-Takens point) the pair's eigenvectors
+  // become parallel: the eigenvalue's condition number |l| |r| / |l r|
+  // grows like 1/omega and every coefficient with it.
+  const double condition = s.left.row(k).norm() * s.right.col(k).norm() /
+                           std::abs((s.left.row(k) * s.right.col(k))(0, 0));
+  if (!(condition < 1e8)) {
+    throw NumericalError(fmt::format(
+        "the critical pair +-i {:.3g} {} is ill-conditioned (condition number {:.1e}): a "
+        "double zero eigenvalue (a Bogdanov-Takens point) is near, where the normal form of a "
+        "simple Hopf point does not apply",
+        h.omega, where, condition));
+  }
   // The real parts count as zero within the spectrum's own tolerance.
   const double zero = 1e-9 * s.scale;
   for (const Complex& v : others) {

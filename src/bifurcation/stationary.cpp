@@ -22,6 +22,17 @@ ZeroEigenvectors ComputeZeroEigenvectors(const Eigen::MatrixXd& J, int normalise
   ZeroEigenvectors z;
   Eigen::VectorXd r = s.right.col(k).real();
   Eigen::VectorXd l = s.left.row(k).transpose().real();
+  // At a double zero (a Bogdanov-Takens point) the left and right null
+  // vectors are orthogonal: l r = 1 cannot be had, and no coefficient with
+  // it exists.
+  const double condition = l.norm() * r.norm() / std::abs(l.dot(r));
+  if (!(condition < 1e8)) {
+    throw NumericalError(fmt::format(
+        "the zero eigenvalue is ill-conditioned (condition number {:.1e}): a double zero (a "
+        "Bogdanov-Takens point) is near, where the coefficients of a simple zero eigenvalue do "
+        "not exist",
+        condition));
+  }
   int c = normalise_component;
   if (c < 0 || c >= n || std::abs(r[c]) < 1e-10 * r.norm()) {
     r.cwiseAbs().maxCoeff(&c);

@@ -104,6 +104,13 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
         ho.normalise_component = normalise;
         const HopfNormalForm h =
             ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
+        // A point known only by its bracket: the refinement must stay in it
+        // (else it found some other Hopf point, or none of this branch).
+        const double slack = 1e-8 * std::max(1.0, std::abs(h.mu_c));
+        if (!p.located && (h.mu_c < p.bracket_low - slack || h.mu_c > p.bracket_high + slack))
+          throw NumericalError(
+              fmt::format("the refinement converged to {} = {:.12g}, outside the bracket",
+                          h.parameter_name, h.mu_c));
         label = fmt::format("HB{}", ++*hopf_count);
         a.text += full ? "\n" + FormatHopf(info, h, label)
                        : fmt::format(

@@ -4,6 +4,9 @@
 // the one --start names) in both parameters, with codimension-two points.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <ostream>
 
 #include "bifctl/bifurcation/hopf.hpp"
@@ -33,9 +36,13 @@ class CurveCommand : public Command {
         "points (BT, CP, GH, ZH, HH) and their coefficients");
     AddCommonOptions(cmd, &args_, true);
     AddTwoParameterOptions(cmd, &two_);
+    cmd->add_option("--normalise", normalise_,
+                    "state with r_k = 1 in the Hopf eigenvectors (beta2; default: the first)");
     cmd->add_option("--start", start_,
                     "start only from this special point of the sweep (HB1, LP2, ...; default: "
                     "every fold and Hopf point)");
+    cmd->add_flag("--down", down_,
+                  "sweep towards decreasing first parameter (default: increasing)");
     AddQuietOption(cmd, &quiet_);
     AddReportOption(cmd, &report_path_);
     return cmd;
@@ -50,6 +57,8 @@ class CurveCommand : public Command {
     std::ostream& out = SummaryStream(outputs, standard_output, err);
     const TwoParameterSetup setup = ParseTwoParameterArgs(info, two_);
     const ParameterPair pair = setup.parameters;
+    HopfOptions hopf_options;
+    hopf_options.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
     const std::string& first = info.parameters[pair.first].name;
     const std::string& second = info.parameters[pair.second].name;
     const double second_value = s.at.p[pair.second];
@@ -57,15 +66,41 @@ class CurveCommand : public Command {
       throw InputError(fmt::format("{} = {} (the sweep's value) lies outside --range {}", second,
                                    second_value, second));
 
-    OperatingPoint start = s.at;
-    start.p[pair.first] = setup.options.first_min;
-    ContinuationOptions sweep_options;
-    sweep_options.parameter_min = setup.options.first_min;
-    sweep_options.parameter_max = setup.options.first_max;
-    const Branch sweep = Continue(s.model, start, pair.first, sweep_options);
-    out << fmt::format("Model {}\n\nSweep in {} from {} to {} at {} = {}: {} points; {}\n",
-                       info.name, first, setup.options.first_min, setup.options.first_max, second,
-                       second_value, sweep.points.size(), sweep.message);
+    // The sweep starts where the model is (its equilibrium guess belongs
+    // there), upwards (or with --down downwards) in the first parameter.
+    const double from = s.at.p[pair.first];
+    if (from < setup.options.first_min || from > setup.options.first_max)
+      throw InputError(fmt::format("{} = {} (where the sweep starts) lies outside --range {}",
+                                   first, from, first));
+    // Like `continue --min --max`: a branch that folds back goes on inside
+    // the whole range.
+    ContinuationOptions sweep_options = setup.sweep;
+    sweep_options.direction = down_ ? -1 : +1;
+    const Branch sweep = Continue(s.model, s.at, pair.first, sweep_options);
+    out << fmt::format(
+        "Model {}\n\nSweep in {} within {} .. {} from {} at {} = {}: {} points; {}\n", info.name,
+        first, setup.options.first_min, setup.options.first_max, from, second, second_value,
+        sweep.points.size(), sweep.message);
+    {
+      int folds = 0, hopfs = 0;
+      for (int index : sweep.special) {
+        const BranchPoint& p = sweep.points[index];
+        if (p.type != PointType::kFold && p.type != PointType::kHopf) continue;
+        const bool hopf = p.type == PointType::kHopf;
+        // The pair on the axis: of the upper half plane, the nearest to it.
+        double omega = 0.0, nearest = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < p.eigenvalues.size(); ++k) {
+          if (p.eigenvalues[k].imag() > 0 && std::abs(p.eigenvalues[k].real()) < nearest) {
+            nearest = std::abs(p.eigenvalues[k].real());
+            omega = p.eigenvalues[k].imag();
+          }
+        }
+        out << fmt::format("  {}{:<3} {} = {:.12g}{}{}\n", hopf ? "HB" : "LP",
+                           hopf ? ++hopfs : ++folds, first, p.parameter,
+                           p.located ? "" : " (not located)",
+                           hopf ? fmt::format("  omega = {:.6g}", omega) : "");
+      }
+    }
     std::vector<TwoParameterCurve> curves;
     std::vector<std::string> labels;
     int folds = 0, hopfs = 0;
@@ -85,9 +120,10 @@ class CurveCommand : public Command {
       }
       try {
         const TwoParameterCurve curve =
-            hopf ? ContinueHopfCurve(s.model,
-                                     ComputeHopfNormalForm(*s.model, sweep.At(index), pair.first),
-                                     pair, setup.options)
+            hopf ? ContinueHopfCurve(
+                       s.model,
+                       ComputeHopfNormalForm(*s.model, sweep.At(index), pair.first, hopf_options),
+                       pair, setup.options)
                  : ContinueFoldCurve(s.model, sweep.At(index), pair, setup.options);
         const std::string name = fmt::format("{} curve from {}", ToString(curve.kind), label);
         out << FormatTwoParameterCurve(info, curve, name, two_.every);
@@ -140,9 +176,11 @@ class CurveCommand : public Command {
  private:
   CommonArgs args_;
   TwoParameterArgs two_;
+  std::string normalise_;
   std::string start_;
   std::string report_path_;
   bool quiet_ = false;
+  bool down_ = false;
 };
 
 }  // namespace

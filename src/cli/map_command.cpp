@@ -32,6 +32,8 @@ class MapCommand : public Command {
         "its safe and dangerous stretches, codimension-two points");
     AddCommonOptions(cmd, &args_, true);
     AddTwoParameterOptions(cmd, &two_);
+    cmd->add_option("--normalise", normalise_,
+                    "state with r_k = 1 in the Hopf eigenvectors (beta2; default: the first)");
     cmd->add_option("--sweeps", sweeps_,
                     "sweeps in the first parameter, at evenly spaced values of the second")
         ->capture_default_str();
@@ -51,6 +53,8 @@ class MapCommand : public Command {
     BoundaryMapOptions options;
     options.curves = setup.options;
     options.sweeps = sweeps_;
+    options.sweep = setup.sweep;
+    options.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
     const BoundaryMap map = ComputeBoundaryMap(s.model, s.at, setup.parameters, options);
     const std::string& first = info.parameters[setup.parameters.first].name;
     const std::string& second = info.parameters[setup.parameters.second].name;
@@ -107,6 +111,7 @@ class MapCommand : public Command {
  private:
   CommonArgs args_;
   TwoParameterArgs two_;
+  std::string normalise_;
   int sweeps_ = 5;
   std::string report_path_;
   bool quiet_ = false;

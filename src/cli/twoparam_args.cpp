@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "bifctl/cli/common.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -20,6 +23,11 @@ void AddTwoParameterOptions(CLI::App* cmd, TwoParameterArgs* a) {
   cmd->add_option("--curve-steps", a->max_steps, "maximum steps per direction of each curve")
       ->capture_default_str();
   cmd->add_flag("--no-codim2", a->no_detect, "do not detect codimension-two points");
+  cmd->add_option("--ds", a->sweep_ds, "initial arclength step of the one-parameter sweeps")
+      ->capture_default_str();
+  cmd->add_option("--ds-max", a->sweep_ds_max, "maximum step of the sweeps")->capture_default_str();
+  cmd->add_option("--max-steps", a->sweep_steps, "maximum steps of each sweep")
+      ->capture_default_str();
   cmd->add_option("--curve-every", a->every,
                   "print every N-th point of a curve (default: ~30 rows)");
 }
@@ -67,6 +75,12 @@ TwoParameterSetup ParseTwoParameterArgs(const ModelInfo& info, const TwoParamete
   s.options.detect_codim2 = !a.no_detect;
   std::string why;
   if (!s.options.IsValid(&why)) throw InputError(why);
+  s.sweep.initial_step = std::min(a.sweep_ds, a.sweep_ds_max);
+  s.sweep.max_step = a.sweep_ds_max;
+  s.sweep.max_steps = a.sweep_steps;
+  s.sweep.parameter_min = s.options.first_min;
+  s.sweep.parameter_max = s.options.first_max;
+  if (!s.sweep.IsValid(&why)) throw InputError("the sweeps: " + why);
   return s;
 }
 

@@ -149,10 +149,12 @@ struct CurveContinuation::State {
       if (!d || !std::isfinite(d->tests[k])) {
         CurvePoint p = std::abs(fa) <= std::abs(fb) ? *pa : *pb;
         p.located = false;
+        p.not_a_zero = d.has_value();
         p.note = fmt::format(
             "detected but not located: test function {} changes sign from {:.3g} to {:.3g} over "
-            "the step, and the corrector failed inside it",
-            k, current.tests[k], end.tests[k]);
+            "the step, and {} inside it",
+            k, current.tests[k], end.tests[k],
+            d ? "the test function is not defined" : "the corrector failed");
         return p;
       }
       last = d;
@@ -175,6 +177,12 @@ struct CurveContinuation::State {
     }
     last->located = b - a < tolerance || last->tests[k] == 0.0;
     if (!last->located) last->note = "the bracket did not shrink to the tolerance";
+    // A zero makes the function small; a sign change through a pole (or a
+    // jump) leaves it as large as at the ends.
+    if (std::abs(last->tests[k]) >= std::min(std::abs(current.tests[k]), std::abs(end.tests[k]))) {
+      last->not_a_zero = true;
+      last->note = "the test function changes sign through a pole or a jump, not a zero";
+    }
     return *last;
   }
 

@@ -89,6 +89,7 @@ std::string FormatTwoParameterCurve(const ModelInfo& info, const TwoParameterCur
                        ToString(s.kind), curve.first_name, s.first_min, s.first_max,
                        curve.second_name, s.second_min, s.second_max, s.begin, s.end);
   }
+  for (const std::string& note : curve.notes) out += "  note: " + note + "\n";
   for (size_t k = 0; k < curve.ends.size(); ++k) {
     out += fmt::format("  {}: {}\n",
                        curve.ends.size() == 1 ? "end" : (k == 0 ? "first end" : "second end"),
@@ -163,6 +164,7 @@ json ToJson(const ModelInfo& info, const TwoParameterCurve& curve, const std::st
           {"codim2_points", codim2},
           {"stretches", stretches},
           {"ends", ends},
+          {"notes", curve.notes},
           {"conventions",
            {{"kappa", "omega^2 on a Hopf curve (negative: a neutral saddle, +-sqrt(-kappa))"},
             {"beta2", "as at one-parameter Hopf points, with respect to the first parameter"},

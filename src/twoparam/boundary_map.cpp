@@ -119,48 +119,87 @@ BoundaryMap ComputeBoundaryMap(ModelPtr model, const OperatingPoint& start,
   const double first_span = box.first_max - box.first_min;
   const double second_span = box.second_max - box.second_min;
   BoundaryMap map;
-  OperatingPoint guess = start;
-  for (int k = 0; k < options.sweeps; ++k) {
-    OperatingPoint at = guess;
-    at.p[parameters.second] = box.second_min + (k + 0.5) * second_span / options.sweeps;
-    at.p[parameters.first] = box.first_min;
-    ContinuationOptions o = options.sweep;
-    o.parameter_min = box.first_min;
-    o.parameter_max = box.first_max;
-    o.direction = +1;
+  HopfOptions hopf_options;
+  hopf_options.normalise_component = options.normalise_component;
+  auto known = [&](CodimOneKind kind, double first, double second) {
+    return std::any_of(map.curves.begin(), map.curves.end(), [&](const TwoParameterCurve& c) {
+      return OnCurve(c, kind, first, second, first_span, second_span);
+    });
+  };
+  auto add_curve = [&](const std::string& what, auto&& compute) {
     try {
-      map.sweeps.push_back(Continue(model, at, parameters.first, o));
-      guess.x = map.sweeps.back().points.front().x;
-    } catch (const NumericalError& e) {
-      map.notes.push_back(
-          fmt::format("sweep at {} = {:.6g}: {}", second_name, at.p[parameters.second], e.what()));
-      continue;
+      map.curves.push_back(compute());
+    } catch (const std::exception& e) {
+      map.notes.push_back(fmt::format("{} started no curve: {}", what, e.what()));
     }
-    const Branch& branch = map.sweeps.back();
-    for (int index : branch.special) {
-      const BranchPoint& p = branch.points[index];
-      if (p.type != PointType::kFold && p.type != PointType::kHopf) continue;
-      if (!p.located) continue;
-      const CodimOneKind kind =
-          p.type == PointType::kFold ? CodimOneKind::kFold : CodimOneKind::kHopf;
-      const double second = at.p[parameters.second];
-      const bool known = std::any_of(map.curves.begin(), map.curves.end(), [&](const auto& c) {
-        return OnCurve(c, kind, p.parameter, second, first_span, second_span);
-      });
-      if (known) continue;
+  };
+  // Sweeps in each parameter at evenly spaced values of the other: a curve
+  // along one axis is crossed by the sweeps in the other.
+  for (const bool along_first : {true, false}) {
+    const int swept = along_first ? parameters.first : parameters.second;
+    const int held = along_first ? parameters.second : parameters.first;
+    const double lo = along_first ? box.first_min : box.second_min;
+    const double hi = along_first ? box.first_max : box.second_max;
+    const double held_lo = along_first ? box.second_min : box.first_min;
+    const double held_span = along_first ? second_span : first_span;
+    OperatingPoint guess = start;
+    for (int k = 0; k < options.sweeps; ++k) {
+      OperatingPoint at = guess;
+      at.p[held] = held_lo + (k + 0.5) * held_span / options.sweeps;
+      at.p[swept] = lo;
+      ContinuationOptions o = options.sweep;
+      o.parameter_min = lo;
+      o.parameter_max = hi;
+      o.direction = +1;
       try {
-        if (kind == CodimOneKind::kHopf) {
-          const HopfNormalForm h =
-              ComputeHopfNormalForm(*model, branch.At(index), parameters.first);
-          map.curves.push_back(ContinueHopfCurve(model, h, parameters, box));
-        } else {
-          map.curves.push_back(ContinueFoldCurve(model, branch.At(index), parameters, box));
-        }
-      } catch (const std::exception& e) {
-        map.notes.push_back(fmt::format("the {} at {} = {:.10g}, {} = {:.6g} started no curve: {}",
-                                        ToString(p.type), first_name, p.parameter, second_name,
-                                        second, e.what()));
+        map.sweeps.push_back(Continue(model, at, swept, o));
+        guess.x = map.sweeps.back().points.front().x;
+      } catch (const NumericalError& e) {
+        map.notes.push_back(fmt::format("sweep in {} at {} = {:.6g}: {}",
+                                        info.parameters[swept].name, info.parameters[held].name,
+                                        at.p[held], e.what()));
+        continue;
       }
+      const Branch& branch = map.sweeps.back();
+      for (int index : branch.special) {
+        const BranchPoint& p = branch.points[index];
+        if ((p.type != PointType::kFold && p.type != PointType::kHopf) || !p.located) continue;
+        const CodimOneKind kind =
+            p.type == PointType::kFold ? CodimOneKind::kFold : CodimOneKind::kHopf;
+        const OperatingPoint point = branch.At(index);
+        const double first = point.p[parameters.first], second = point.p[parameters.second];
+        if (known(kind, first, second)) continue;
+        const std::string what =
+            fmt::format("the {} at {} = {:.10g}, {} = {:.6g}", ToString(p.type), first_name, first,
+                        second_name, second);
+        add_curve(what, [&] {
+          return kind == CodimOneKind::kHopf
+                     ? ContinueHopfCurve(
+                           model,
+                           ComputeHopfNormalForm(*model, point, parameters.first, hopf_options),
+                           parameters, box)
+                     : ContinueFoldCurve(model, point, parameters, box);
+        });
+      }
+    }
+  }
+  // At a Bogdanov-Takens point a fold curve and a Hopf curve meet: start
+  // whichever is not there yet (new curves may bring new such points).
+  for (size_t c = 0; c < map.curves.size() && map.curves.size() < 200; ++c) {
+    for (const CodimTwoPoint& p : map.curves[c].codim2) {
+      if (p.type != CodimTwoType::kBogdanovTakens || !p.located) continue;
+      const CurveSample at = map.curves[c].points[p.index];
+      const CodimOneKind other =
+          map.curves[c].kind == CodimOneKind::kFold ? CodimOneKind::kHopf : CodimOneKind::kFold;
+      if (known(other, at.first, at.second)) continue;
+      const std::string what =
+          fmt::format("the Bogdanov-Takens point at {} = {:.10g}, {} = {:.10g}", first_name,
+                      at.first, second_name, at.second);
+      add_curve(what, [&] {
+        return other == CodimOneKind::kHopf
+                   ? ContinueHopfCurveFromBogdanovTakens(model, at.point, parameters, box)
+                   : ContinueFoldCurve(model, at.point, parameters, box);
+      });
     }
   }
   for (const TwoParameterCurve& c : map.curves) map.stretches.push_back(Stretches(c));

@@ -164,17 +164,37 @@ TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
     const Spectrum spectrum = ComputeSpectrum(StateJacobian(*model, s.point), false);
     s.eigenvalues = spectrum.eigenvalues;
     s.unstable_count = spectrum.unstable_count;
-    s.fold = ComputeFoldNormalForm(*model, s.point, parameters.first);
+    try {
+      s.fold = ComputeFoldNormalForm(*model, s.point, parameters.first);
+    } catch (const NumericalError& e) {
+      s.note = e.what();
+    }
     curve.points.push_back(std::move(s));
   }
   for (int index : halves.events) {
     const CurvePoint& p = halves.points[index];
     const CodimTwoType type = kFoldCurveTests[p.event];
+    // A test function through a pole (the cusp coefficient where a null
+    // vector turns, say) marks no point.
+    if (p.not_a_zero) {
+      const OperatingPoint where = packer.Unpack(p.z);
+      curve.notes.push_back(fmt::format(
+          "the {} test function changes sign near {} = {:.10g}, {} = {:.10g} without vanishing: {}",
+          ToString(type), curve.first_name, where.p[parameters.first], curve.second_name,
+          where.p[parameters.second], p.note));
+      continue;
+    }
     const OperatingPoint& point = curve.points[index].point;
     if (type == CodimTwoType::kZeroHopf &&
         !HasImaginaryPair(OtherEigenvaluesOfFold(curve.points[index].eigenvalues)))
       continue;  // a neutral saddle: two real eigenvalues +-s, no bifurcation
     CodimTwoPoint c = MakeCodimTwo(type, index, p);
+    // Coefficients only where the point is: elsewhere they are some other
+    // point's.
+    if (!c.located) {
+      curve.codim2.push_back(std::move(c));
+      continue;
+    }
     if (type == CodimTwoType::kCusp) {
       c.coefficients.push_back({"c", ComputeCuspNormalForm(*model, point).c});
     } else if (type == CodimTwoType::kBogdanovTakens) {
@@ -187,8 +207,14 @@ TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
   return curve;
 }
 
-TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
-                                    ParameterPair parameters, const TwoParameterOptions& options) {
+namespace {
+
+// A Hopf curve from `at` with kappa and the eigenvector pair (r, l) that
+// start the borders.
+TwoParameterCurve HopfCurveFrom(ModelPtr model, const OperatingPoint& at, double kappa,
+                                const Eigen::VectorXcd& r, const Eigen::VectorXcd& l,
+                                int normalise_component, ParameterPair parameters,
+                                const TwoParameterOptions& options, const std::string& what) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("two-parameter continuation: " + why);
   const ModelInfo& info = model->info();
@@ -198,23 +224,21 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
   curve.parameters = parameters;
   curve.first_name = info.parameters.at(parameters.first).name;
   curve.second_name = info.parameters.at(parameters.second).name;
-  const OperatingPoint& at = hopf.point;
   CheckStart(at.p[parameters.first], options.first_min, options.first_max, curve.first_name);
   CheckStart(at.p[parameters.second], options.second_min, options.second_max, curve.second_name);
-  curve.origin =
-      fmt::format("the Hopf point at {} = {:.10g}, {} = {:.10g} (omega = {:.8g})", curve.first_name,
-                  at.p[parameters.first], curve.second_name, at.p[parameters.second], hopf.omega);
+  curve.origin = fmt::format("{} at {} = {:.10g}, {} = {:.10g}", what, curve.first_name,
+                             at.p[parameters.first], curve.second_name, at.p[parameters.second]);
   auto make = [&]() -> std::unique_ptr<CurveProblem> {
-    return std::make_unique<HopfCurveProblem>(model, at, parameters, at, hopf.r, hopf.l);
+    return std::make_unique<HopfCurveProblem>(model, at, parameters, at, r, l);
   };
   auto tests = [&](CurveProblem* problem) -> CurveTestFunctions {
     if (!options.detect_codim2) return {};
     auto* h = static_cast<HopfCurveProblem*>(problem);
     return [h](const Eigen::VectorXd& z, const Eigen::VectorXd&) { return HopfCurveTests(*h, z); };
   };
-  HopfCurveProblem packer(model, at, parameters, at, hopf.r, hopf.l);
+  HopfCurveProblem packer(model, at, parameters, at, r, l);
   const Halves halves =
-      ContinueBothWays(make, packer.Pack(at, hopf.omega * hopf.omega), n + 1,
+      ContinueBothWays(make, packer.Pack(at, kappa), n + 1,
                        Boxed(options, n, n + 1, curve.first_name, curve.second_name), tests);
   curve.ends = halves.ends;
   for (const CurvePoint& p : halves.points) {
@@ -231,7 +255,7 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
       try {
         HopfOptions ho;
         ho.refine = false;
-        ho.normalise_component = hopf.requested_component;
+        ho.normalise_component = normalise_component;
         s.hopf = ComputeHopfNormalForm(*model, s.point, parameters.first, ho);
       } catch (const NumericalError& e) {
         s.note = e.what();
@@ -244,12 +268,26 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
   for (int index : halves.events) {
     const CurvePoint& p = halves.points[index];
     const CodimTwoType type = kHopfCurveTests[p.event];
+    // l1 changes sign through a pole at a zero-Hopf point (where the normal
+    // form has none): no generalised Hopf point there.
+    if (p.not_a_zero) {
+      const OperatingPoint where = packer.Unpack(p.z);
+      curve.notes.push_back(fmt::format(
+          "the {} test function changes sign near {} = {:.10g}, {} = {:.10g} without vanishing: {}",
+          ToString(type), curve.first_name, where.p[parameters.first], curve.second_name,
+          where.p[parameters.second], p.note));
+      continue;
+    }
     const CurveSample& sample = curve.points[index];
     if (type == CodimTwoType::kDoubleHopf &&
         !HasImaginaryPair(OtherEigenvaluesOfHopf(sample.eigenvalues, sample.kappa)))
       continue;  // the others hold a neutral saddle, no second Hopf pair
     if (type == CodimTwoType::kZeroHopf && sample.kappa <= 0) continue;
     CodimTwoPoint c = MakeCodimTwo(type, index, p);
+    if (!c.located) {
+      curve.codim2.push_back(std::move(c));
+      continue;
+    }
     if (type == CodimTwoType::kBogdanovTakens) {
       const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, sample.point);
       c.coefficients.push_back({"a", bt.a});
@@ -262,6 +300,30 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
     curve.codim2.push_back(std::move(c));
   }
   return curve;
+}
+
+}  // namespace
+
+TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
+                                    ParameterPair parameters, const TwoParameterOptions& options) {
+  return HopfCurveFrom(std::move(model), hopf.point, hopf.omega * hopf.omega, hopf.r, hopf.l,
+                       hopf.requested_component, parameters, options,
+                       fmt::format("the Hopf point (omega = {:.8g})", hopf.omega));
+}
+
+TwoParameterCurve ContinueHopfCurveFromBogdanovTakens(ModelPtr model, const OperatingPoint& at,
+                                                      ParameterPair parameters,
+                                                      const TwoParameterOptions& options) {
+  // At the double zero the two-dimensional null space of A^2 is spanned by
+  // the Jordan chain (q0, q1), the left one by (p1, p0): they start the
+  // borders, with kappa = 0.
+  const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, at);
+  const Eigen::VectorXcd r = bt.q0.cast<std::complex<double>>() +
+                             std::complex<double>(0, 1) * bt.q1.cast<std::complex<double>>();
+  const Eigen::VectorXcd l = bt.p1.cast<std::complex<double>>() +
+                             std::complex<double>(0, 1) * bt.p0.cast<std::complex<double>>();
+  return HopfCurveFrom(std::move(model), at, 0.0, r, l, 0, parameters, options,
+                       "the Bogdanov-Takens point");
 }
 
 }  // namespace bifctl

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bifctl/continuation/continuation.hpp"
 #include "bifctl/model/model.hpp"
 #include "bifctl/twoparam/two_parameter.hpp"
 
@@ -18,6 +19,9 @@ struct TwoParameterArgs {
   int max_steps = 1000;
   bool no_detect = false;
   int every = 0;
+  // The one-parameter sweeps that find the curves' starting points.
+  double sweep_ds = 0.01, sweep_ds_max = 0.05;
+  int sweep_steps = 2000;
 };
 void AddTwoParameterOptions(CLI::App* cmd, TwoParameterArgs* args);
 
@@ -26,6 +30,7 @@ void AddTwoParameterOptions(CLI::App* cmd, TwoParameterArgs* args);
 struct TwoParameterSetup {
   ParameterPair parameters;
   TwoParameterOptions options;
+  ContinuationOptions sweep;  // steps only; the caller sets the range
 };
 TwoParameterSetup ParseTwoParameterArgs(const ModelInfo& info, const TwoParameterArgs& args);
 

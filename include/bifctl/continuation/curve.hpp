@@ -80,6 +80,10 @@ struct CurvePoint {
   // Events: located to the tolerance, or only bracketed (the corrector
   // failed inside the bracket), with the reason in `note`.
   bool located = true;
+  // The test function's sign change is no zero: it is undefined somewhere
+  // inside the bracket, or stays large there (a pole). Such events are
+  // still returned, for the caller to judge.
+  bool not_a_zero = false;
   std::string note;
 };
 

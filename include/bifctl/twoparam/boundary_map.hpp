@@ -1,8 +1,11 @@
 // The stability boundary in two parameters: every fold and Hopf curve through
-// a box, found from one-parameter sweeps in the first parameter at a few
-// values of the second and then continued, and each Hopf curve split into
-// stretches where the loss of stability is safe (supercritical: small stable
-// orbits) or dangerous (subcritical), at its generalised Hopf points.
+// a box, found from one-parameter sweeps in each parameter at a few values of
+// the other and then continued (and, at a Bogdanov-Takens point, the curve of
+// the other kind started there), and each Hopf curve split into stretches
+// where the loss of stability is safe (supercritical: small stable orbits) or
+// dangerous (subcritical), at its generalised Hopf points. A curve that none
+// of the sweeps crosses (a small closed curve between them) is missed: more
+// sweeps find it.
 #pragma once
 
 #include <string>
@@ -33,17 +36,17 @@ struct BoundaryStretch {
 std::vector<BoundaryStretch> Stretches(const TwoParameterCurve& curve);
 
 struct BoundaryMapOptions {
-  TwoParameterOptions curves;  // the box and the curve steps
-  int sweeps = 5;              // one-parameter sweeps at evenly spaced second values
-  ContinuationOptions sweep;   // their steps (the range is the box's)
+  TwoParameterOptions curves;   // the box and the curve steps
+  int sweeps = 5;               // sweeps in each parameter, at evenly spaced values of the other
+  ContinuationOptions sweep;    // their steps (the range is the box's)
+  int normalise_component = 0;  // r_k = 1 in the Hopf eigenvectors (beta2)
   bool IsValid(std::string* why) const;
 };
 
 struct BoundaryMap {
   std::vector<TwoParameterCurve> curves;
   std::vector<std::vector<BoundaryStretch>> stretches;  // per curve
-  // The one-parameter sweeps, and which of their special points started a
-  // curve (the others lay on a curve already found).
+  // The one-parameter sweeps (first those in the first parameter).
   std::vector<Branch> sweeps;
   std::vector<std::string> notes;
 };

@@ -70,6 +70,8 @@ struct TwoParameterCurve {
   std::vector<CodimTwoPoint> codim2;
   // How each end of the curve came about (one entry for a closed curve).
   std::vector<std::pair<CurveTermination, std::string>> ends;
+  // Sign changes of test functions that mark no point (through a pole).
+  std::vector<std::string> notes;
   bool closed() const;
 };
 
@@ -80,5 +82,10 @@ TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
 // eigenvectors).
 TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
                                     ParameterPair parameters, const TwoParameterOptions& options);
+// The Hopf curve born at a Bogdanov-Takens point `at` of a fold curve (and
+// its continuation as a curve of neutral saddles on the other side).
+TwoParameterCurve ContinueHopfCurveFromBogdanovTakens(ModelPtr model, const OperatingPoint& at,
+                                                      ParameterPair parameters,
+                                                      const TwoParameterOptions& options);
 
 }  // namespace bifctl

@@ -1,0 +1,109 @@
+// `bifctl curve` and `bifctl map` as a user runs them: HP115's Hopf curve in
+// (alpha, n3) with its generalised Hopf point, the Bogdanov-Takens normal
+// form's map, the JSON and CSV they write, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace bifctl {
+namespace {
+
+using nlohmann::json;
+using testing::ReadFile;
+using testing::RunBifctl;
+using testing::SourcePath;
+
+std::string TempPath(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
+TEST(TwoParameterCli, Hp115HopfCurveWithItsGeneralisedHopfPoint) {
+  const std::string json_path = TempPath("hp115-curve.json");
+  const std::string csv_path = TempPath("hp115-curve.csv");
+  const std::string report_path = TempPath("hp115-curve.html");
+  const auto r = RunBifctl(
+      "curve hp115 --params alpha,n3 --range alpha=0.05:0.6 --range n3=-10:5 --set alpha=0.05 "
+      "--json " +
+      json_path + " --csv " + csv_path + " --report " + report_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("GH  alpha = 0.2753014972, n3 = -1.34855286"), std::string::npos)
+      << r.output;
+  const json j = json::parse(ReadFile(json_path));
+  EXPECT_EQ(j["format"], "bifctl-curves");
+  EXPECT_EQ(j["version"], 1);
+  ASSERT_EQ(j["curves"].size(), 1u);
+  const json& curve = j["curves"][0];
+  EXPECT_EQ(curve["kind"], "HB");
+  ASSERT_EQ(curve["codim2_points"].size(), 1u);
+  const json& gh = curve["codim2_points"][0];
+  EXPECT_EQ(gh["type"], "GH");
+  EXPECT_NEAR(gh["n3"].get<double>(), -1.3485528644, 1e-8);
+  EXPECT_NEAR(gh["coefficients"]["l1"].get<double>(), 0.0, 1e-10);
+  EXPECT_TRUE(gh["coefficients"]["l2"].is_number());
+  // Dangerous below the GH point in n3, safe above.
+  const json& stretches = curve["stretches"];
+  ASSERT_GE(stretches.size(), 2u);
+  EXPECT_EQ(stretches.front()["kind"], "dangerous");
+  EXPECT_EQ(stretches.back()["kind"], "safe");
+  EXPECT_NEAR(stretches.front()["n3"][0].get<double>(), -10.0, 1e-12);
+  EXPECT_NEAR(stretches.back()["n3"][1].get<double>(), 5.0, 1e-12);
+  const std::string csv = ReadFile(csv_path);
+  EXPECT_EQ(csv.rfind("curve,kind,index,alpha,n3,beta,p,r,phi,kappa,omega,beta2,l1", 0), 0u)
+      << csv.substr(0, 200);
+  EXPECT_NE(csv.find(",GH\n"), std::string::npos);
+  const std::string html = ReadFile(report_path);
+  EXPECT_NE(html.find("two-parameter-diagram"), std::string::npos);
+}
+
+TEST(TwoParameterCli, MapOfTheBogdanovTakensNormalFormHasBothCurvesThroughTheBTPoint) {
+  const std::string json_path = TempPath("bt-map.json");
+  const auto r = RunBifctl("map " + SourcePath("tests/models/bogdanov_takens.toml") +
+                           " --params b2,b1 --range b1=-1:0.5 --range b2=-1:1 --json " + json_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json j = json::parse(ReadFile(json_path));
+  EXPECT_EQ(j["format"], "bifctl-map");
+  int folds = 0, hopfs = 0, bt = 0;
+  for (const json& c : j["curves"]) {
+    (c["kind"] == "LP" ? folds : hopfs) += 1;
+    for (const json& p : c["codim2_points"]) {
+      if (p["type"] != "BT") continue;
+      ++bt;
+      EXPECT_NEAR(p["b1"].get<double>(), 0.0, 1e-9);
+      EXPECT_NEAR(p["b2"].get<double>(), 0.0, 1e-9);
+      EXPECT_NEAR(p["coefficients"]["a"].get<double>(), 1.0, 1e-8);
+      EXPECT_NEAR(p["coefficients"]["b"].get<double>(), -1.0, 1e-8);
+    }
+  }
+  EXPECT_EQ(folds, 1);
+  EXPECT_EQ(hopfs, 1);
+  EXPECT_EQ(bt, 2);  // on each curve
+  // No number that is not one.
+  EXPECT_EQ(r.output.find("nan"), std::string::npos);
+  EXPECT_EQ(r.output.find("inf"), std::string::npos);
+}
+
+TEST(TwoParameterCli, BadParametersAndRangesAreBadInput) {
+  const std::string base = "curve hp115 --set alpha=0.05 ";
+  for (const std::string& bad :
+       {std::string("--params alpha --range alpha=0:1 --range n3=-1:1"),
+        std::string("--params alpha,alpha --range alpha=0:1"),
+        std::string("--params alpha,n3 --range alpha=0:1"),
+        std::string("--params alpha,n3 --range alpha=0:1 --range n3=5:1"),
+        std::string("--params alpha,n3 --range alpha=0:1 --range n3=-1:1 --range V=1:2"),
+        std::string("--params alpha,n3 --range alpha=0:1 --range n3=-1"),
+        std::string("--params alpha,nope --range alpha=0:1 --range nope=-1:1"),
+        std::string("--params alpha,n3 --range alpha=0.3:1 --range n3=-1:1")}) {
+    const auto r = RunBifctl(base + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_NE(r.output.find("error"), std::string::npos) << bad << "\n" << r.output;
+  }
+  const auto start =
+      RunBifctl(base + "--params alpha,n3 --range alpha=0:1 --range n3=-1:5 --start HB7");
+  EXPECT_EQ(start.exit_code, 2) << start.output;
+  EXPECT_NE(start.output.find("--start HB7: the sweep has 1 Hopf point(s)"), std::string::npos)
+      << start.output;
+}
+
+}  // namespace
+}  // namespace bifctl
