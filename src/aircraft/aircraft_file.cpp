@@ -13,7 +13,11 @@
 #include "bifctl/aircraft/reduced_forms.hpp"
 #include "bifctl/aircraft/rigid_body.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/expression.hpp"
 #include "bifctl/model/input_file.hpp"
+#include "bifctl/model/input_files.hpp"
+#include "bifctl/model/tape.hpp"
+#include "bifctl/model/values.hpp"
 
 namespace bifctl {
 

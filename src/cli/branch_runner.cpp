@@ -89,18 +89,34 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
     try {
       json j;
       std::string label;
-      if (p.type == PointType::kHopf) {
+      if (!p.located && p.type != PointType::kHopf) {
+        // A branch point or fold known only by its bracket: its coefficients
+        // would be those of a nearby regular point.
+        label = fmt::format("{}{}", ToString(p.type),
+                            p.type == PointType::kFold ? ++folds : ++branch_points);
+        a.text += fmt::format("  {:<5} {}\n", label, p.note);
+        j = {{"type", ToString(p.type)}, {"located", false}, {"note", p.note}};
+      } else if (p.type == PointType::kHopf) {
+        if (!p.located)
+          a.text += fmt::format("  HB near {} = {:.12g}: {}\n", branch.parameter_name, p.parameter,
+                                p.note);
         HopfOptions ho;
         ho.normalise_component = normalise;
         const HopfNormalForm h =
             ComputeHopfNormalForm(model, branch.At(index), branch.parameter, ho);
+        // A point known only by its bracket: the refinement must stay in it
+        // (else it found some other Hopf point, or none of this branch).
+        const double slack = 1e-8 * std::max(1.0, std::abs(h.mu_c));
+        if (!p.located && (h.mu_c < p.bracket_low - slack || h.mu_c > p.bracket_high + slack))
+          throw NumericalError(
+              fmt::format("the refinement converged to {} = {:.12g}, outside the bracket",
+                          h.parameter_name, h.mu_c));
         label = fmt::format("HB{}", ++*hopf_count);
         a.text += full ? "\n" + FormatHopf(info, h, label)
                        : fmt::format(
                              "  {:<5} {} = {:.12g}  omega = {:.8g}  beta2 = "
                              "{:.8g}  ({})\n",
-                             label, h.parameter_name, h.mu_c, h.omega, h.beta2,
-                             h.supercritical() ? "supercritical" : "subcritical");
+                             label, h.parameter_name, h.mu_c, h.omega, h.beta2, h.ShortVerdict());
         j = ToJson(info, h);
         a.hopf.push_back(h);
       } else if (p.type == PointType::kFold) {

@@ -9,6 +9,7 @@
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_file.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/text_model.hpp"
 
 namespace bifctl {

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "bifctl/model/errors.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/input_limits.hpp"
 
 namespace bifctl {
@@ -33,6 +34,7 @@ std::string ReadInputFile(const std::string& path, const std::string& what) {
     }
   }
   if (in.bad()) throw InputError({path, 0, 0}, fmt::format("cannot read the {}", what));
+  RecordInputFile(path);  // no output of the run may replace it (io/output_files.hpp)
   return text;
 }
 

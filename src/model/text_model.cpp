@@ -12,6 +12,7 @@
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/gradient.hpp"
 #include "bifctl/model/input_file.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/source_text.hpp"
 #include "bifctl/model/toml_guard.hpp"
 #include "bifctl/model/values.hpp"
@@ -472,6 +473,10 @@ void TextModel::Evaluate(const Jet2* x, const Jet2* p, const Jet2* u, Jet2* f) c
 }
 void TextModel::Evaluate(const ComplexJet3* x, const ComplexJet3* p, const ComplexJet3* u,
                          ComplexJet3* f) const {
+  EvaluateGeneric(x, p, u, f);
+}
+void TextModel::Evaluate(const ComplexJet5* x, const ComplexJet5* p, const ComplexJet5* u,
+                         ComplexJet5* f) const {
   EvaluateGeneric(x, p, u, f);
 }
 

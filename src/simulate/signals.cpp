@@ -8,6 +8,7 @@
 
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_file.hpp"
+#include "bifctl/model/input_files.hpp"
 #include "bifctl/model/source_text.hpp"
 #include "bifctl/model/values.hpp"
 
