@@ -17,6 +17,20 @@ option(BIFCTL_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # nothing at these small sizes); OFF gives a portable x86-64 build.
 option(BIFCTL_NATIVE "Optimise for the processor of the building machine" ON)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer on everything, for a
+# second build of the test suite (scripts/bootstrap.sh test runs one beside
+# the normal build): any finding stops the process with an error
+# (-fno-sanitize-recover=all), so that the test fails. -O1 with line tables:
+# readable reports, and half the compile time of -O3. The executable is
+# then linked dynamically (the sanitizers' runtimes are shared libraries)
+# and keeps malloc's heap as it is (huge_page_heap.cpp).
+option(BIFCTL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(BIFCTL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 include(CheckCXXCompilerFlag)
 if(BIFCTL_NATIVE)
   check_cxx_compiler_flag(-march=native BIFCTL_HAS_MARCH_NATIVE)
@@ -158,7 +172,7 @@ endif()
 # libstdc++ at run time (1.4 against 2.9 ms for hello world here), which is
 # a fifth of a short run.
 option(BIFCTL_STATIC "Link the bifctl executable statically" ON)
-if(BIFCTL_STATIC)
+if(BIFCTL_STATIC AND NOT BIFCTL_SANITIZE)
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_LINK_OPTIONS -static)
   check_cxx_source_compiles("#include <iostream>\nint main() { std::cout << 1; }"

@@ -47,7 +47,7 @@ bifctl::SimulationOptions Options(IntegrationMethod method, double t_end) {
   o.integrator.relative_tolerance = 1e-8;
   o.integrator.absolute_tolerance = 1e-10;
   o.t_end = t_end;
-  o.output_step = -1;
+  o.record_samples = false;
   o.classify = false;
   return o;
 }

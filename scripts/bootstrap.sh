@@ -75,8 +75,18 @@ case "$mode" in
           sudo_if_needed env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; } ||
         echo "chromium unavailable: the browser test of the HTML report will be skipped"
     fi
-    cd "$build_dir"
-    ctest --output-on-failure -j"$(nproc)"
+    (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)")
+    # The suite again under AddressSanitizer and UndefinedBehaviorSanitizer
+    # (CMake option BIFCTL_SANITIZE), in a build of its own without the
+    # benchmarks: any finding fails its test. Leaks are findings too.
+    sanitize_dir="${build_dir}-sanitize"
+    cmake -S . -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=Release -DBIFCTL_SANITIZE=ON \
+      -DBIFCTL_BUILD_BENCHMARKS=OFF >/dev/null
+    cmake --build "$sanitize_dir" -j"$(nproc)"
+    (cd "$sanitize_dir" &&
+      ASAN_OPTIONS=detect_leaks=1 \
+      UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --output-on-failure -j"$(nproc)")
     ;;
   *)
     echo "usage: bash scripts/bootstrap.sh [main|test]" >&2

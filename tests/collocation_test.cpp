@@ -3,10 +3,12 @@
 // adaptation, and the condensed block solver against a dense solve.
 #include "bifctl/cycles/collocation.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "bifctl/cycles/condensed_solver.hpp"
 #include "bifctl/cycles/mesh_adaptation.hpp"
@@ -258,6 +260,46 @@ TEST(CondensedSolver, AgreesWithADenseSolve) {
     got << Eigen::Map<const Eigen::VectorXd>(x_nodes.data(), n * nodes), x_extra;
     EXPECT_LT((got - expected2).lpNorm<Eigen::Infinity>(),
               1e-10 * expected2.lpNorm<Eigen::Infinity>());
+  }
+}
+
+}  // namespace
+}  // namespace bifctl
+
+namespace bifctl {
+namespace {
+
+// The estimate made before allocating is what a solver holds once it has
+// factored, bordered and solved (its work arrays sized), heap overhead
+// aside: within 1% and a few KB above it, never below.
+TEST(CondensedSolver, StorageEstimateIsWhatItAllocates) {
+  for (const auto& [n, ntst, ncol] :
+       {std::tuple{4, 50, 4}, std::tuple{4, 2000, 4}, std::tuple{3, 100, 7}, std::tuple{2, 10, 2},
+        std::tuple{11, 30, 5}}) {
+    SCOPED_TRACE(fmt::format("n {} ntst {} ncol {}", n, ntst, ncol));
+    const int e = 2;
+    CondensedSolver solver(n, ntst, ncol, e);
+    const int nodes = ntst * ncol + 1;
+    for (int j = 0; j < ntst; ++j) {
+      auto block = solver.Block(j);
+      block.setZero();
+      for (int r = 0; r < ncol * n; ++r) {
+        // The interior nodes' coefficients on the diagonal, the ends beside.
+        block(r, r < (ncol - 1) * n ? r : solver.BlockColumn(ncol) + r % n) = 1.0;
+        block(r, solver.BlockColumn(0) + r % n) = 0.5;
+      }
+    }
+    ASSERT_TRUE(solver.Factor());
+    std::vector<Eigen::MatrixXd> border(e, Eigen::MatrixXd::Ones(n, nodes));
+    solver.SetBorders(border, Eigen::MatrixXd::Identity(e, e));
+    Eigen::MatrixXd x;
+    Eigen::VectorXd extra;
+    solver.Solve(Eigen::MatrixXd::Ones(ncol * n, ntst), Eigen::VectorXd::Zero(n),
+                 Eigen::VectorXd::Zero(e), &x, &extra);
+    const double estimate = CondensedSolver::StorageBytes(n, ntst, ncol, e);
+    const double allocated = solver.allocated_bytes();
+    EXPECT_GE(estimate, allocated);
+    EXPECT_LE(estimate, 1.01 * allocated + 4096);
   }
 }
 

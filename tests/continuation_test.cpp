@@ -308,3 +308,67 @@ TEST(Continuation, MaxStepsTerminationKeepsPoints) {
 
 }  // namespace
 }  // namespace bifctl
+
+namespace bifctl {
+namespace {
+
+// A branch that would outgrow its memory budget stops there with the
+// points it has, and they are the points of the same branch without a
+// budget: the budget changes where it ends, nothing else.
+TEST(ContinuationMemory, StopsAtTheBudgetWithThePointsOfTheUnlimitedBranch) {
+  const ModelPtr model = LoadModel("hp115");
+  OperatingPoint start = DefaultsWith(*model, "alpha", 0.05);
+  ContinuationOptions o = Range(0.05, 0.6);
+  o.initial_step = 0.001;
+  o.max_step = 0.002;
+  const Branch full = Continue(model, start, model->info().ParameterIndex("alpha"), o);
+  ASSERT_EQ(full.termination, ContinuationTermination::kParameterBound);
+  ASSERT_GT(full.points.size(), 200u);
+  const double point = BranchPointBytes(4);
+  o.max_memory = 100.5 * point;
+  const Branch cut = Continue(model, start, model->info().ParameterIndex("alpha"), o);
+  EXPECT_EQ(cut.termination, ContinuationTermination::kMemoryLimit);
+  EXPECT_EQ(ToString(cut.termination), "memory_limit");
+  // Stopped before the next step could pass the budget (a point and room
+  // for an event).
+  EXPECT_LE((cut.points.size() + 2) * point, o.max_memory + 2 * point);
+  EXPECT_GE(cut.points.size(), 97u);
+  EXPECT_LE(cut.points.size() * point, o.max_memory);
+  EXPECT_EQ(cut.points.back().type, PointType::kEnd);
+  EXPECT_NE(
+      cut.message.find("stopped at the memory budget of 45.0 KB: the 99 points kept take 44.4 KB"),
+      std::string::npos)
+      << cut.message;
+  for (size_t k = 0; k + 1 < cut.points.size(); ++k) {
+    EXPECT_EQ(cut.points[k].parameter, full.points[k].parameter) << k;
+    EXPECT_EQ(cut.points[k].x, full.points[k].x) << k;
+    EXPECT_EQ(cut.points[k].type, full.points[k].type) << k;
+  }
+}
+
+TEST(ContinuationMemory, BytesOfAPointCountItsVectorsOnTheHeap) {
+  // HP115: 4 states; x, the tangent (5) and the eigenvalues (4 complex).
+  EXPECT_EQ(BranchPointBytes(4), 2.0 * sizeof(BranchPoint) + HeapBlockBytes(32) +
+                                     HeapBlockBytes(40) + HeapBlockBytes(64));
+  EXPECT_GT(BranchPointBytes(4), 2.0 * sizeof(BranchPoint) + 17 * 8);
+}
+
+TEST(ContinuationMemory, OptionsRejectANonPositiveBudgetAndInfiniteSteps) {
+  ContinuationOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why));
+  EXPECT_EQ(o.max_memory, DefaultMemoryBudget());
+  o.max_memory = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "the memory budget must be positive");
+  o = ContinuationOptions();
+  o.max_step = INFINITY;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "the maximum step must be a number at least the minimum step");
+  o = ContinuationOptions();
+  o.min_step = NAN;
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
+}  // namespace
+}  // namespace bifctl

@@ -13,9 +13,11 @@
 
 #include "bifctl/bifurcation/hopf.hpp"
 #include "bifctl/continuation/equilibrium.hpp"
+#include "bifctl/cycles/condensed_solver.hpp"
 #include "bifctl/cycles/cycle_continuation.hpp"
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/model/builtin.hpp"
+#include "bifctl/model/errors.hpp"
 #include "bifctl/model/text_model.hpp"
 #include "bifctl/simulate/periodic_orbit.hpp"
 #include "test_support.hpp"
@@ -347,6 +349,85 @@ TEST(CycleContinuation, TheStableWingRockOrbitIsWhereASimulationSettles) {
       EXPECT_NEAR(settled.minimum[i] / point->measures.minimum[i], 1.0, 1e-6) << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace bifctl
+
+namespace bifctl {
+namespace {
+
+// A branch of orbits that would outgrow its budget stops there, keeping
+// the points of the same branch without a budget.
+TEST(CycleMemory, ABranchStopsAtTheBudgetWithThePointsOfTheUnlimitedBranch) {
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
+  CycleOptions o = QuinticOptions(20, 0.3);
+  const CycleBranch full = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  ASSERT_GT(full.points.size(), 30u);
+  ASSERT_NE(full.termination, CycleTermination::kMemoryLimit);
+  const double point = CyclePointBytes(2, o.ntst, o.ncol, true);
+  o.max_memory = EstimateCycleMemory(2, o) + 20.5 * point;
+  const CycleBranch cut = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  EXPECT_EQ(cut.termination, CycleTermination::kMemoryLimit);
+  EXPECT_EQ(ToString(cut.termination), "memory_limit");
+  EXPECT_NE(cut.message.find("stopped at the memory budget of"), std::string::npos) << cut.message;
+  // Stopped before the next step could pass it (a point and an event).
+  EXPECT_LE(cut.StoredBytes(), o.max_memory - EstimateCycleMemory(2, o));
+  EXPECT_GE(cut.points.size(), 15u);
+  for (size_t k = 0; k < cut.points.size(); ++k) {
+    EXPECT_EQ(cut.points[k].parameter, full.points[k].parameter) << k;
+    EXPECT_EQ(cut.points[k].period(), full.points[k].period()) << k;
+  }
+}
+
+TEST(CycleMemory, PointsCountTheirOrbitOnlyWhileTheyKeepIt) {
+  const double lean = CyclePointBytes(4, 50, 4, false);
+  const double kept = CyclePointBytes(4, 50, 4, true);
+  EXPECT_EQ(kept - lean, HeapBlockBytes(8.0 * 4 * 201) + HeapBlockBytes(8.0 * 51));
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
+  CycleOptions o = QuinticOptions(20, 0.3);
+  o.keep_orbits = false;
+  const CycleBranch b = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
+  double expected = 0.0;
+  for (const CyclePoint& p : b.points)
+    expected += CyclePointBytes(2, 20, o.ncol, p.orbit.nodes.size() > 0);
+  EXPECT_EQ(b.StoredBytes(), expected);
+  EXPECT_LT(b.StoredBytes(), b.points.size() * CyclePointBytes(2, 20, o.ncol, true));
+}
+
+// cycles --ntst 100000000 used to end in std::bad_alloc: the estimate
+// refuses it before anything is allocated, also in the starts.
+TEST(CycleMemory, MeshesThatCannotFitAreRefusedBeforeAllocating) {
+  ModelPtr model = LoadModel("hp115");
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.27), 0);
+  CycleOptions o;
+  o.ntst = 100000000;
+  // 2 solvers of NTST x 16 x 24 doubles of blocks and more: about 100 GB.
+  EXPECT_GT(EstimateCycleMemory(4, o), 6e10);
+  o.max_memory = 1e9;
+  try {
+    StartFromHopf(*model, h, o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "the collocation system of NTST 100000000 x NCOL 4 x 4 states needs about"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("more than the memory budget of 1.00 GB"),
+              std::string::npos)
+        << e.what();
+  }
+  o.ntst = kMaxCycleIntervals + 1;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "NTST = 268435457: at most 268435456 mesh intervals");
+  // The estimate is linear in NTST: two solvers and 30 orbits' worth.
+  o.ntst = 1000;
+  const double a = EstimateCycleMemory(4, o);
+  o.ntst = 2000;
+  const double b = EstimateCycleMemory(4, o);
+  EXPECT_NEAR(b / a, 2.0, 0.01);
+  EXPECT_GT(a, 2 * CondensedSolver::StorageBytes(4, 1000, 4, 2));
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ SimulationOptions Accurate(double t_end) {
   o.integrator.relative_tolerance = 1e-12;
   o.integrator.absolute_tolerance = 1e-14;
   o.event_tolerance = 1e-12;
-  o.output_step = -1;
+  o.record_samples = false;
   o.classify = false;
   return o;
 }

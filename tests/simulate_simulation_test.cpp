@@ -255,3 +255,81 @@ TEST(Simulate, InvalidOptionsAreInputErrors) {
 
 }  // namespace
 }  // namespace bifctl
+
+namespace bifctl {
+namespace {
+
+// A run that would keep more than its budget (here the steady-state window
+// of a run until settled whose first check is far away: a quarter of 1e9)
+// stops there, with its samples up to that time and the state of the run
+// without a budget there.
+TEST(SimulateMemory, ARunStopsAtTheBudgetWithItsSamplesSoFar) {
+  SimulationOptions o = Options(IntegrationMethod::kRungeKutta4, 1e9);
+  o.integrator.fixed_step = 0.01;
+  o.output_step = 1e5;
+  o.stop_when_settled = true;
+  o.classify = true;
+  o.max_memory = 1e6;
+  const SimulationResult r = Simulate(ProblemFromText(kLinear), o);
+  EXPECT_EQ(r.termination, SimulationTermination::kMemoryLimit) << r.message;
+  EXPECT_EQ(ToString(r.termination), "memory limit");
+  EXPECT_TRUE(r.failed());
+  EXPECT_EQ(r.steady_state.kind, SteadyStateKind::kUndecided);
+  EXPECT_NE(r.message.find("at the memory budget of 1.00 MB: the steady-state window ("),
+            std::string::npos)
+      << r.message;
+  // 2 states: 5 doubles a step in the window, whose buffers double: 12,500
+  // to 25,000 steps of 0.01 fit into 1 MB.
+  EXPECT_GT(r.t_final, 125.0);
+  EXPECT_LT(r.t_final, 250.0);
+  ASSERT_EQ(r.times.size(), 2u);
+  EXPECT_EQ(r.times.front(), 0.0);
+  EXPECT_EQ(r.times.back(), r.t_final);
+  SimulationOptions unlimited = o;
+  unlimited.t_end = r.t_final;
+  unlimited.stop_when_settled = false;
+  unlimited.max_memory = 1e12;
+  const SimulationResult reference = Simulate(ProblemFromText(kLinear), unlimited);
+  ASSERT_EQ(reference.termination, SimulationTermination::kReachedEnd);
+  EXPECT_LT((r.x_final - reference.x_final).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((r.x_final - LinearSolution(r.t_final)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The samples are known before the run: a run whose samples cannot fit is
+// refused before it starts.
+TEST(SimulateMemory, SamplesThatCannotFitAreRefused) {
+  SimulationOptions o = Options(IntegrationMethod::kDormandPrince, 1e6);
+  o.output_step = 0.1;
+  EXPECT_EQ(SimulationSampleCount(o), 1e7 + 3);
+  // Time, 2 states, no inputs: 3 doubles, three times over.
+  EXPECT_EQ(SimulationSampleBytes(o, 2, 0), (1e7 + 3) * 8 * 3 * 3);
+  o.max_memory = 1e8;
+  try {
+    Simulate(ProblemFromText(kLinear), o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the 10000003 samples of the time history (2 states and "
+                                         "0 inputs each) would take 720 MB, more than the memory "
+                                         "budget of 100 MB"),
+              std::string::npos)
+        << e.what();
+  }
+  o.record_samples = false;
+  EXPECT_EQ(SimulationSampleBytes(o, 2, 0), 0.0);
+}
+
+TEST(SimulateMemory, OptionsRejectANegativeOutputStep) {
+  SimulationOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why));
+  o.output_step = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "the output step must be a positive number (or 0 for 1000 intervals)");
+  o.output_step = 0;
+  o.max_memory = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "the memory budget must be positive");
+}
+
+}  // namespace
+}  // namespace bifctl

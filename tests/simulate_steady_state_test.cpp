@@ -18,7 +18,7 @@ SimulationOptions Settling(double t_end, double window) {
   o.t_end = t_end;
   o.integrator.relative_tolerance = 1e-10;
   o.integrator.absolute_tolerance = 1e-12;
-  o.output_step = -1;
+  o.record_samples = false;
   o.steady_state.window = window;
   return o;
 }

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <sstream>
 
+#include "bifctl/limits/utf8.hpp"
+
 namespace bifctl {
 
 namespace {
@@ -60,6 +62,10 @@ CsvGrid ParseCsvGrid(const std::string& text, const std::string& file) {
   std::vector<int> column_positions;
   while (std::getline(in, line)) {
     ++number;
+    // Header cells name axes and columns, which reach the outputs.
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError({file, number, static_cast<int>(*at) + 1}, "not valid UTF-8 text",
+                       EscapeInvalidUtf8(line));
     if (Trim(line).empty()) continue;
     const std::vector<Cell> cells = SplitLine(line);
     if (grid.corner.empty() && grid.columns.empty()) {

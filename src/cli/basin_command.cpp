@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <limits>
 #include <ostream>
 
 #include "bifctl/cli/command.hpp"
@@ -43,11 +44,15 @@ class BasinCommand : public Command {
                     "an axis: state=lower:upper:count (one or two); with --samples, "
                     "state=lower:upper")
         ->required();
-    cmd->add_option("--samples", samples_, "random initial conditions instead of the grid");
-    cmd->add_option("--seed", seed_, "seed of the random samples")->capture_default_str();
+    cmd->add_option("--samples", samples_, "random initial conditions instead of the grid")
+        ->check(IsCount(0, 4000000));
+    cmd->add_option("--seed", seed_, "seed of the random samples")
+        ->capture_default_str()
+        ->check(IsCount(0, std::numeric_limits<long long>::max()));
     cmd->add_option("--cluster-tol", cluster_tolerance_,
                     "equilibria and orbits this close (relative) are one attractor")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(IsPositive());
     cmd->add_option("--boundary", boundary_csv_, "write the estimated boundary as CSV");
     AddReportOption(cmd, &report_path_);
     return cmd;

@@ -82,6 +82,16 @@ class BranchCommand : public Command {
           "(refine near a value)");
     }
 
+    // Malformed cycle options are reported before anything runs.
+    if (with_cycles_) {
+      cycles_.max_memory = branch_.max_memory;
+      cycles_.output_cost = kCycleOutputCosts.Of(!args_.json_path.empty(),
+                                                 !cycles_.csv_path.empty(), !report_path_.empty());
+      MakeCycleOptions(cycles_, info.state_count(), branch_.From(s.at.p[parameter]),
+                       ParseOptionValue(branch_.to, "--to"));
+    }
+    branch_.output_cost = kBranchOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
+                                                !report_path_.empty());
     double from = 0.0;
     std::ostream* progress = ProgressStream(branch_.quiet, err);
     const std::vector<Branch> branches = ComputeBranches(s, branch_, parameter, &from, progress);
@@ -157,6 +167,13 @@ class BranchCommand : public Command {
         main.termination == ContinuationTermination::kSingular) {
       err << "error: the branch stopped early: " << main.message << "\n";
       return 1;
+    }
+    for (const Branch& b : branches) {
+      if (b.termination == ContinuationTermination::kMemoryLimit) {
+        err << "error: the branch stopped early: " << b.message << "; "
+            << MemoryBudgetHint(branch_.max_memory) << "\n";
+        return 1;
+      }
     }
     return cycles.failed ? 1 : 0;
   }

@@ -55,6 +55,9 @@ std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int par
   branches.push_back(ContinueWithProgress(s.model, start, parameter, options, progress));
   if (!b.switch_branches) return branches;
   const Branch& main = branches.front();
+  // The branches share the budget: each the part the earlier ones left.
+  const double point_bytes = BranchPointBytes(static_cast<int>(start.x.size()));
+  double held = static_cast<double>(main.points.size()) * point_bytes;
   for (int index : std::vector<int>(main.special)) {
     if (main.points[index].type != PointType::kBranchPoint) continue;
     const Eigen::VectorXd t = BranchSwitchTangent(*s.model, main, index);
@@ -68,9 +71,12 @@ std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int par
       off.p[parameter] += sign * h * t[n];
       if (off.p[parameter] < options.parameter_min || off.p[parameter] > options.parameter_max)
         continue;
+      ContinuationOptions share = options;
+      share.max_memory = std::max(options.max_memory - held, point_bytes);
       try {
-        branches.push_back(ContinueWithProgress(s.model, off, parameter, options, progress,
+        branches.push_back(ContinueWithProgress(s.model, off, parameter, share, progress,
                                                 Eigen::VectorXd(sign * t)));
+        held += static_cast<double>(branches.back().points.size()) * point_bytes;
       } catch (const NumericalError&) {
         // No equilibrium there: that half of the branch is absent.
       }

@@ -2,12 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <optional>
 #include <ostream>
 
 #include "bifctl/io/atomic_file.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/report.hpp"
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/model/builtin.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
@@ -30,6 +37,80 @@ double BranchArgs::From(double current) const {
   return from.empty() ? current : ParseOptionValue(from, "--from");
 }
 
+namespace {
+
+// The number `text` holds in full, if any (CLI11 converts it later).
+std::optional<double> FullNumber(const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == text.c_str() || *end != '\0') return std::nullopt;
+  return v;
+}
+
+CLI::Validator NumberCheck(const std::string& name, const std::string& wanted,
+                           bool (*accept)(double)) {
+  return CLI::Validator(
+      [wanted, accept](std::string& text) -> std::string {
+        const auto v = FullNumber(text);
+        if (!v || !std::isfinite(*v) || !accept(*v))
+          return fmt::format("'{}' is not {}", text, wanted);
+        return "";
+      },
+      "", name);
+}
+
+}  // namespace
+
+CLI::Validator IsFinite() {
+  return NumberCheck("FINITE", "a finite number", [](double) { return true; });
+}
+CLI::Validator IsPositive() {
+  return NumberCheck("POSITIVE", "a positive number", [](double v) { return v > 0; });
+}
+CLI::Validator IsNonNegative() {
+  return NumberCheck("NONNEGATIVE", "a number >= 0", [](double v) { return v >= 0; });
+}
+CLI::Validator IsCount(long long lo, long long hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi)
+          return fmt::format("'{}' is not a whole number from {} to {}", text, lo, hi);
+        return "";
+      },
+      "", fmt::format("{}..{}", lo, hi));
+}
+
+void AddMemoryOption(CLI::App* cmd, std::string* text) {
+  cmd->add_option("--max-memory", *text,
+                  "the most memory the results may take, outputs included, e.g. 2G or 500M "
+                  "(default: half the physical memory, at most 90% of what is available); a "
+                  "branch or run that reaches it stops with what it has, a request that cannot "
+                  "fit is refused");
+}
+
+double MemoryBudget(const std::string& text) {
+  if (text.empty()) return DefaultMemoryBudget();
+  const auto bytes = ParseByteSize(text);
+  if (!bytes)
+    throw InputError(fmt::format(
+        "--max-memory {}: not a size in bytes (examples: 2G, 1.5GB, 500M, 64KiB)", text));
+  const MachineMemory& m = QueryMachineMemory();
+  const double most = std::min({m.physical, m.address_space, m.control_group});
+  if (*bytes > most)
+    throw InputError(fmt::format(
+        "--max-memory {}: more than this process can have ({}{})", text, FormatBytes(most),
+        most < m.physical ? ", its address-space or cgroup limit" : " of physical memory"));
+  return *bytes;
+}
+
+std::string MemoryBudgetHint(const std::string& text) {
+  return fmt::format("the budget is {} (--max-memory{}; the outputs take their share of it)",
+                     FormatBytes(MemoryBudget(text)), text.empty() ? ", default" : " " + text);
+}
+
 void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_option("--param", b->parameter, "continuation parameter")->required();
   cmd->add_option("--from", b->from, "start value (default: current value)");
@@ -41,15 +122,27 @@ void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
   cmd->add_option("--max", b->range_max,
                   "highest parameter value the branch may reach (default: the higher of --from "
                   "and --to)");
-  cmd->add_option("--ds", b->ds, "initial arclength step")->capture_default_str();
-  cmd->add_option("--ds-min", b->ds_min, "minimum step")->capture_default_str();
-  cmd->add_option("--ds-max", b->ds_max, "maximum step")->capture_default_str();
-  cmd->add_option("--max-steps", b->max_steps, "maximum number of steps")->capture_default_str();
-  cmd->add_option("--max-norm", b->max_norm, "stop when |x| exceeds this")->capture_default_str();
+  cmd->add_option("--ds", b->ds, "initial arclength step")
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--ds-min", b->ds_min, "minimum step")
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--ds-max", b->ds_max, "maximum step")
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--max-steps", b->max_steps, "maximum number of steps")
+      ->capture_default_str()
+      ->check(IsCount(1, std::numeric_limits<int>::max()));
+  cmd->add_option("--max-norm", b->max_norm, "stop when |x| exceeds this")
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_flag("--no-detect", b->no_detect, "do not detect bifurcations");
   cmd->add_flag("--switch", b->switch_branches,
                 "at each branch point, also continue the other branch");
-  cmd->add_option("--every", b->every, "print every N-th point (default: about 30 rows)");
+  cmd->add_option("--every", b->every, "print every N-th point (default: about 30 rows)")
+      ->check(IsCount(0, std::numeric_limits<int>::max()));
+  AddMemoryOption(cmd, &b->max_memory);
   AddQuietOption(cmd, &b->quiet);
 }
 
@@ -144,6 +237,7 @@ ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from, do
     o.parameter_max = highest;
   }
   o.direction = to >= from ? +1 : -1;
+  o.max_memory = MemoryBudget(b.max_memory) / (1.0 + b.output_cost);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
   return o;

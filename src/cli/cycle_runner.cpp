@@ -3,53 +3,73 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/cycle_text.hpp"
 #include "bifctl/io/progress.hpp"
+#include "bifctl/limits/paths.hpp"
+#include "bifctl/limits/utf8.hpp"
 #include "bifctl/model/errors.hpp"
 
 namespace bifctl {
 
 void AddCycleOptions(CLI::App* cmd, CycleArgs* a) {
+  constexpr long long kMaxInt = std::numeric_limits<int>::max();
   cmd->add_option("--ntst", a->ntst, "mesh intervals of the periodic orbits")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(2, kMaxCycleIntervals));
   cmd->add_option("--ncol", a->ncol, "Gauss collocation points per interval (2..7)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(CollocationScheme::kMinColumns, CollocationScheme::kMaxColumns));
   cmd->add_option("--adapt", a->adapt, "re-equidistribute the mesh every N steps (0: fixed)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(0, kMaxInt));
   cmd->add_option("--cycle-ds", a->ds, "initial arclength step of the orbit branch")
-      ->capture_default_str();
-  cmd->add_option("--cycle-ds-min", a->ds_min, "minimum step")->capture_default_str();
-  cmd->add_option("--cycle-ds-max", a->ds_max, "maximum step")->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--cycle-ds-min", a->ds_min, "minimum step")
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--cycle-ds-max", a->ds_max, "maximum step")
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--cycle-steps", a->max_steps, "maximum steps per orbit branch")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(1, kMaxInt));
   cmd->add_option("--cycle-tol", a->tolerance, "Newton tolerance: relative change of the unknowns")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--locate-tol", a->locate_tolerance,
                   "special points located to this fraction of the step (AUTO's EPSS)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--period-weight", a->period_weight,
                   "weight of the period in the arclength (AUTO's THL(11), default 0)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsNonNegative());
   cmd->add_option("--max-period-ratio", a->max_period_ratio,
                   "stop when the period grows beyond this many times the first one")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--uz", a->user_values, "also output the orbits at these parameter values");
   cmd->add_flag("--switch-pd", a->switch_doubling,
                 "at each period doubling, continue the doubled branch too");
   cmd->add_option("--max-doublings", a->max_doublings, "depth of --switch-pd")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(0, 20));
   cmd->add_flag("--no-orbits", a->no_orbits, "leave the orbits out of the JSON");
   cmd->add_flag("--no-cycle-detect", a->no_detect, "do not detect cycle bifurcations");
-  cmd->add_option("--cycle-every", a->every, "print every N-th orbit (default: about 30 rows)");
+  cmd->add_option("--cycle-every", a->every, "print every N-th orbit (default: about 30 rows)")
+      ->check(IsCount(0, kMaxInt));
 }
 
-CycleOptions MakeCycleOptions(const CycleArgs& a, double from, double to) {
+CycleOptions MakeCycleOptions(const CycleArgs& a, int state_count, double from, double to) {
   CycleOptions o;
   o.ntst = a.ntst;
   o.ncol = a.ncol;
@@ -68,8 +88,14 @@ CycleOptions MakeCycleOptions(const CycleArgs& a, double from, double to) {
   o.parameter_max = std::max(from, to);
   o.direction = to >= from ? +1 : -1;
   for (const auto& text : a.user_values) o.user_values.push_back(ParseOptionValue(text, "--uz"));
+  o.max_memory = MemoryBudget(a.max_memory) / (1.0 + a.output_cost);
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
+  try {
+    CheckCycleOptions(state_count, o);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}; {}", e.reason(), MemoryBudgetHint(a.max_memory)));
+  }
   return o;
 }
 
@@ -115,8 +141,22 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
     int depth;
   };
   std::vector<Pending> queue{{std::move(start), options, 0}};
+  const int n = info.state_count();
   for (size_t q = 0; q < queue.size(); ++q) {
     Pending job = queue[q];
+    // The branches share the budget: each gets what the earlier ones left.
+    job.options.max_memory = options.max_memory - report->held_bytes;
+    if (EstimateCycleMemory(n, job.options) +
+            CyclePointBytes(n, job.options.ntst, job.options.ncol, true) >
+        job.options.max_memory) {
+      report->text += fmt::format(
+          "\nPeriodic orbits from {}: not computed: the memory budget is spent ({} of {} kept by "
+          "the branches before it; NTST {} needs {})\n",
+          job.start.origin, FormatBytes(report->held_bytes), FormatBytes(options.max_memory),
+          job.options.ntst, FormatBytes(EstimateCycleMemory(n, job.options)));
+      report->failed = true;
+      continue;
+    }
     CycleBranch branch;
     try {
       branch = ContinueCyclesWithProgress(s, parameter, job.start, job.options, args.progress);
@@ -127,12 +167,27 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
       continue;
     }
     report->text += "\n" + FormatCycleBranch(info, branch, args.every);
-    if (branch.termination == CycleTermination::kStepTooSmall) report->failed = true;
+    if (branch.termination == CycleTermination::kStepTooSmall ||
+        branch.termination == CycleTermination::kMemoryLimit)
+      report->failed = true;
+    if (branch.termination == CycleTermination::kMemoryLimit)
+      report->text += "  " + MemoryBudgetHint(args.max_memory) + "\n";
+    report->held_bytes += branch.StoredBytes();
     if (args.switch_doubling && job.depth < args.max_doublings) {
       for (int index : branch.special) {
         if (branch.points[index].type != CyclePointType::kPeriodDoubling) continue;
         CycleOptions doubled = job.options;
         doubled.ntst = 2 * job.options.ntst;  // the doubled orbit keeps its resolution
+        if (doubled.ntst > kMaxCycleIntervals ||
+            EstimateCycleMemory(n, doubled) > options.max_memory) {
+          report->text += fmt::format(
+              "  no switch at PD {} = {:.10g}: the doubled orbit's mesh (NTST {}) needs {}, more "
+              "than the memory budget of {}\n",
+              branch.parameter_name, branch.points[index].parameter, doubled.ntst,
+              FormatBytes(EstimateCycleMemory(n, doubled)), FormatBytes(options.max_memory));
+          report->failed = true;
+          continue;
+        }
         try {
           queue.push_back(
               {StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled, job.depth + 1});
@@ -154,7 +209,7 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
                                          const std::vector<std::string>& labels,
                                          const CycleArgs& args, double from, double to) {
   CycleReport report;
-  const CycleOptions options = MakeCycleOptions(args, from, to);
+  const CycleOptions options = MakeCycleOptions(args, s.model->info().state_count(), from, to);
   for (size_t k = 0; k < hopf_points.size(); ++k) {
     const HopfNormalForm& h = hopf_points[k];
     CycleStart start = StartFromHopf(*s.model, h, options);
@@ -172,13 +227,18 @@ CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std
                                         const CycleArgs& args, double from, double to) {
   const ModelInfo& info = s.model->info();
   std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("--orbit {}: cannot read the file", path));
+  if (!in)
+    throw InputError(fmt::format("--orbit {}: cannot read the file: {}", path,
+                                 DescribeOpenFailure(path, errno)));
   std::string line;
   std::vector<std::string> header;
   int line_number = 0;
   std::vector<std::vector<double>> rows;
   while (std::getline(in, line)) {
     ++line_number;
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError(SourceLocation{path, line_number, static_cast<int>(*at) + 1},
+                       "not valid UTF-8 text", EscapeInvalidUtf8(line));
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
@@ -225,7 +285,7 @@ CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std
     times[r] = rows[r][0];
     for (int k = 0; k < n; ++k) states(k, r) = rows[r][column[k]];
   }
-  const CycleOptions options = MakeCycleOptions(args, from, to);
+  const CycleOptions options = MakeCycleOptions(args, n, from, to);
   const PeriodicOrbit orbit = OrbitFromTimeSeries(times, states, options.ntst, options.ncol);
   CycleStart start = StartFromOrbit(s.at, parameter, orbit, options);
   start.origin = fmt::format("the orbit in {} (period {:.8g}) at {} = {:.10g}", path, orbit.period,

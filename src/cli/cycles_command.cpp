@@ -50,6 +50,14 @@ class CyclesCommand : public Command {
     const double from = branch_.From(s.at.p[parameter]);
     const double to = ParseOptionValue(branch_.to, "--to");
     if (from == to) throw InputError("--from and --to must differ");
+    // Malformed options, and a collocation system that cannot fit, are
+    // reported before anything runs.
+    cycles_.max_memory = branch_.max_memory;
+    cycles_.output_cost = kCycleOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
+                                               !report_path_.empty());
+    MakeCycleOptions(cycles_, info.state_count(), from, to);
+    branch_.output_cost =
+        kBranchOutputCosts.Of(!args_.json_path.empty(), false, !report_path_.empty());
     HopfOptions hopf_options;
     hopf_options.normalise_component = normalise_.empty() ? 0 : info.StateIndex(normalise_);
     const std::string model_text = FormatModel(*s.model);
@@ -62,6 +70,7 @@ class CyclesCommand : public Command {
     CycleReport report;
     BifurcationStudy study;
     study.info = info;
+    bool equilibrium_memory_limit = false;
     if (!orbit_path_.empty()) {
       Setup start = s;
       start.at.p[parameter] = from;
@@ -83,6 +92,7 @@ class CyclesCommand : public Command {
         out << fmt::format("Equilibrium branch in {} from {} to {}: {} points; {}\n",
                            branch_.parameter, from, to, equilibria.points.size(),
                            equilibria.message);
+        equilibrium_memory_limit = equilibria.termination == ContinuationTermination::kMemoryLimit;
         j["equilibrium_branch"] = ToJson(info, equilibria);
         study.branches.push_back(equilibria);
         int count = 0;
@@ -141,6 +151,11 @@ class CyclesCommand : public Command {
     if (report.failed) {
       err << "error: a branch of periodic orbits stopped early (see its message above); the "
              "points computed so far are in the output\n";
+      return 1;
+    }
+    if (equilibrium_memory_limit) {
+      err << "error: the equilibrium branch stopped early at the memory budget; "
+          << MemoryBudgetHint(branch_.max_memory) << "\n";
       return 1;
     }
     return 0;

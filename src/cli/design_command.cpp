@@ -4,7 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <ostream>
 #include <sstream>
@@ -82,6 +85,7 @@ class DesignCommand : public Command {
     cmd->add_option("--out", out_dir_,
                     "write closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json");
     cmd->add_option("--json", args_.json_path, "write the design report as JSON");
+    AddMemoryOption(cmd, &max_memory_);
     AddQuietOption(cmd, &quiet_);
     return cmd;
   }
@@ -94,6 +98,15 @@ class DesignCommand : public Command {
     DesignOptions options = MakeDesignOptions(design_, info);
     OperatingPoint guess = s.at;
     const std::string point = point_.empty() ? "HB1" : point_;
+    const bool well_formed =
+        point.size() >= 3 && point.size() <= 9 &&
+        (point.rfind("HB", 0) == 0 || point.rfind("BP", 0) == 0 || point.rfind("LP", 0) == 0) &&
+        point[2] != '0' && std::all_of(point.begin() + 2, point.end(), [](char c) {
+          return std::isdigit(static_cast<unsigned char>(c));
+        });
+    if (!well_formed)
+      throw InputError(
+          fmt::format("--point {}: expected HB, BP or LP and a number (HB1, BP2, ...)", point));
     if (!from_.empty() || !to_.empty()) {
       guess = FindPoint(s, parameter, point);
     } else if (!near_.empty()) {
@@ -167,6 +180,7 @@ class DesignCommand : public Command {
     if (from_.empty() || to_.empty()) throw InputError("--from and --to go together");
     const double from = ParseOptionValue(from_, "--from"), to = ParseOptionValue(to_, "--to");
     BranchArgs b;
+    b.max_memory = max_memory_;
     OperatingPoint start = s.at;
     start.p[parameter] = from;
     const Branch branch = ContinueWithProgress(s.model, start, parameter,
@@ -177,6 +191,9 @@ class DesignCommand : public Command {
     for (int i : branch.special) {
       if (ToString(branch.points[i].type) == type && ++count == wanted) return branch.At(i);
     }
+    if (branch.termination == ContinuationTermination::kMemoryLimit)
+      throw NumericalError(fmt::format("--point {}: not found before the branch stopped: {}", label,
+                                       branch.message));
     throw InputError(fmt::format("--point {}: the branch from {} to {} has {} {} point{}", label,
                                  from, to, count, type, count == 1 ? "" : "s"));
   }
@@ -204,8 +221,14 @@ class DesignCommand : public Command {
     std::getline(range, a, ':');
     std::getline(range, b, ':');
     std::getline(range, count, ':');
-    const int n = std::atoi(count.c_str());
-    if (n < 1) throw InputError("--schedule: the number of values must be at least 1");
+    char* end = nullptr;
+    errno = 0;
+    const long long parsed = std::strtoll(count.c_str(), &end, 10);
+    if (count.empty() || *end != '\0' || errno == ERANGE || parsed < 1 || parsed > 10000)
+      throw InputError(fmt::format(
+          "--schedule {}: the number of values N must be a whole number from 1 to 10000",
+          schedule_));
+    const int n = static_cast<int>(parsed);
     const double lo = ParseOptionValue(a, "--schedule"), hi = ParseOptionValue(b, "--schedule");
     std::vector<double> values;
     for (int i = 0; i < n; ++i) values.push_back(n == 1 ? lo : lo + (hi - lo) * i / (n - 1));
@@ -310,7 +333,7 @@ class DesignCommand : public Command {
   CommonArgs args_;
   std::string parameter_;
   DesignArgs design_;
-  std::string near_, from_, to_, point_, schedule_, out_dir_;
+  std::string near_, from_, to_, point_, schedule_, out_dir_, max_memory_;
   bool quiet_ = false;
   std::ostream* progress_ = nullptr;
 };

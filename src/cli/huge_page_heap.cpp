@@ -11,9 +11,15 @@
 
 namespace bifctl {
 
+// Under a sanitizer malloc is the sanitizer's: it neither grows the heap by
+// sbrk nor takes mallopt's settings, so the set-up is left out there.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(__SANITIZE_MEMORY__)
+#define BIFCTL_SANITIZED_HEAP 1
+#endif
+
 HugePageHeapStatus UseHugePagesForTheHeap() {
   HugePageHeapStatus status;
-#if defined(__linux__) && defined(__GLIBC__)
+#if defined(__linux__) && defined(__GLIBC__) && !defined(BIFCTL_SANITIZED_HEAP)
   constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
   // The break to the next 2 MB boundary: malloc takes the gap for a foreign
   // sbrk (one not its own) and starts its next growth there, aligned.

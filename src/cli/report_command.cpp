@@ -60,7 +60,8 @@ StudyResult RunStudy(const Setup& s, const std::string& name, int parameter,
         fmt::format("{}equilibrium branch {}: {} points, {}\n{}", name.empty() ? "" : name + ": ",
                     b + 1, branch.points.size(), branch.message, a.text);
     if (branch.termination == ContinuationTermination::kStepTooSmall ||
-        branch.termination == ContinuationTermination::kSingular)
+        branch.termination == ContinuationTermination::kSingular ||
+        branch.termination == ContinuationTermination::kMemoryLimit)
       r.failed = true;
   }
   if (with_cycles && !r.hopf.empty()) {
@@ -141,13 +142,15 @@ SimulationStart ChooseSimulationStart(const Setup& s, const StudyResult& open, i
   return r;
 }
 
-SimulationResult RunSimulation(const ModelPtr& model, const OperatingPoint& start, double t_end) {
+SimulationResult RunSimulation(const ModelPtr& model, const OperatingPoint& start, double t_end,
+                               double max_memory) {
   SimulationProblem problem;
   problem.model = std::make_shared<const DrivenModel>(model);
   problem.start = start;
   SimulationOptions options;
   options.t_end = t_end;
   options.output_step = t_end / 2000;
+  options.max_memory = max_memory;
   std::string why;
   if (!options.IsValid(&why)) throw InputError("--sim-t: " + why);
   return Simulate(problem, options);
@@ -184,13 +187,15 @@ class ReportCommand : public Command {
     cmd->add_option("--sim-at", sim_at_,
                     "parameter value of the simulation (default: 10% beside the first Hopf point, "
                     "on the side of its orbits)");
-    cmd->add_option("--sim-t", sim_t_, "length of the simulation (default: 60 orbit periods)");
+    cmd->add_option("--sim-t", sim_t_, "length of the simulation (default: 60 orbit periods)")
+        ->check(IsPositive());
     cmd->add_option("--basin", basin_grids_,
                     "also a basin map on a grid, state=lower:upper:count (one or two)");
     cmd->add_option("--basin-at", basin_at_,
                     "parameter value of the basin map (default: the simulation's)");
     cmd->add_option("--basin-t", basin_t_, "longest run per initial condition")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(IsPositive());
     AddDesignOptions(cmd, &design_, false);
     AddCycleOptions(cmd, &cycles_);
     return cmd;
@@ -215,6 +220,15 @@ class ReportCommand : public Command {
     for (const auto& g : basin_grids_)
       basin_axes.push_back(ParseBasinAxis(info, g, true, "--basin"));
     const double sim_t = sim_t_.empty() ? 0.0 : ParseOptionValue(sim_t_, "--sim-t");
+    // The report holds everything at once: the equilibrium branches, the
+    // orbits and the simulations a third of the budget each, with what the
+    // page needs of them.
+    const double budget = MemoryBudget(branch_.max_memory);
+    branch_.output_cost = 3 * (1 + kBranchOutputCosts.Of(false, false, true)) - 1;
+    cycles_.max_memory = branch_.max_memory;
+    cycles_.output_cost = 3 * (1 + kCycleOutputCosts.Of(false, false, true)) - 1;
+    if (!no_cycles_) MakeCycleOptions(cycles_, info.state_count(), from, to);
+    const double simulation_memory = budget / (3 * (1 + kSampleOutputCosts.Of(false, false, true)));
     std::ostream* progress = ProgressStream(branch_.quiet, err);
     const std::string out_path =
         out_path_.empty() ? SafeFileStem(info.name) + "-report.html" : out_path_;
@@ -233,7 +247,7 @@ class ReportCommand : public Command {
 
     const SimulationStart sim = ChooseSimulationStart(s, open, parameter, from, to, sim_at_);
     const double t_end = sim_t > 0 ? sim_t : 60 * sim.period;
-    const SimulationResult run = RunSimulation(s.model, sim.start, t_end);
+    const SimulationResult run = RunSimulation(s.model, sim.start, t_end, simulation_memory);
     out << fmt::format("simulation: {} = {:.6g}, t = 0 .. {:.6g}: {}; {}\n", branch_.parameter,
                        sim.start.p[parameter], t_end, run.message, run.steady_state.message);
     doc.sections.push_back(SimulationSection(info, run, "simulation",
@@ -252,6 +266,7 @@ class ReportCommand : public Command {
         problem.start.p[parameter] = ParseOptionValue(basin_at_, "--basin-at");
       SimulationOptions options;
       options.t_end = basin_t_;
+      options.max_memory = simulation_memory;
       options.steady_state.window = std::min(20.0, 0.25 * basin_t_);
       options.integrator.relative_tolerance = 1e-7;
       options.integrator.absolute_tolerance = 1e-9;
@@ -288,8 +303,8 @@ class ReportCommand : public Command {
           RunStudy(closed, "closed loop", parameter, branch_, cycles_, !no_cycles_, progress);
       out << closed_study.text;
       failed = failed || closed_study.failed;
-      const SimulationResult closed_run =
-          RunSimulation(closed.model, MapByName(info, sim.start, *closed.model), t_end);
+      const SimulationResult closed_run = RunSimulation(
+          closed.model, MapByName(info, sim.start, *closed.model), t_end, simulation_memory);
       out << fmt::format("closed-loop simulation: {}; {}\n", closed_run.message,
                          closed_run.steady_state.message);
       doc.sections.push_back(

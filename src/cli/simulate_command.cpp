@@ -3,6 +3,7 @@
 // steady-state verdict.
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -16,6 +17,9 @@
 #include "bifctl/io/report.hpp"
 #include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
+#include "bifctl/limits/memory.hpp"
+#include "bifctl/limits/paths.hpp"
+#include "bifctl/limits/utf8.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
 #include "bifctl/simulate/ensemble.hpp"
@@ -34,7 +38,9 @@ struct EnsembleTable {
 
 EnsembleTable ReadEnsemble(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "cannot open the ensemble file");
+  if (!in)
+    throw InputError({path, 0, 0},
+                     "cannot open the ensemble file: " + DescribeOpenFailure(path, errno));
   EnsembleTable table;
   std::string line;
   int number = 0;
@@ -52,6 +58,9 @@ EnsembleTable ReadEnsemble(const std::string& path) {
   };
   while (std::getline(in, line)) {
     ++number;
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError({path, number, static_cast<int>(*at) + 1}, "not valid UTF-8 text",
+                       EscapeInvalidUtf8(line));
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (table.columns.empty()) {
       table.columns = split(line);
@@ -86,7 +95,8 @@ class SimulateCommand : public Command {
       csv->description("write the time history (or the ensemble's runs) as CSV");
     AddSimulationOptions(cmd, &sim_, true);
     cmd->add_option("--output-step", sim_.output_step,
-                    "sample interval of the time history (default: 1000 samples)");
+                    "sample interval of the time history (default: 1000 samples)")
+        ->check(IsPositive());
     cmd->add_option("--events-csv", events_csv_, "write the events as CSV");
     cmd->add_flag("--until-settled", until_settled_,
                   "stop as soon as the run is at an equilibrium or on a periodic orbit");
@@ -98,6 +108,9 @@ class SimulateCommand : public Command {
   }
 
   int Run(std::ostream& out, std::ostream& err) override {
+    if (ensemble_.empty())
+      sim_.output_cost = kSampleOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
+                                               !report_path_.empty());
     SimulationSetup setup = PrepareSimulation(args_, sim_);
     setup.options.stop_when_settled = until_settled_;
     const ModelInfo& info = setup.model->base().info();
@@ -114,7 +127,10 @@ class SimulateCommand : public Command {
     }
     out << fmt::format(": {} steps ({} rejected), {} evaluations\n", r.stats.accepted_steps,
                        r.stats.rejected_steps, r.stats.rhs_evaluations);
-    if (r.failed()) {
+    // At the memory budget the time history so far is written like a
+    // complete one; the exit code says that the run stopped early.
+    const bool memory_limit = r.termination == SimulationTermination::kMemoryLimit;
+    if (r.failed() && !memory_limit) {
       err << "error: " << r.message << "\n";
       return 1;
     }
@@ -149,6 +165,11 @@ class SimulateCommand : public Command {
       WriteCommandReport(report_path_, doc, out);
     }
     if (!events_csv_.empty()) WriteFileAtomically(events_csv_, EventsToCsv(info, r));
+    if (memory_limit) {
+      err << "error: the run stopped early: " << r.message << "; "
+          << MemoryBudgetHint(sim_.max_memory) << "\n";
+      return 1;
+    }
     return 0;
   }
 
@@ -156,6 +177,12 @@ class SimulateCommand : public Command {
   int RunEnsemble(const SimulationSetup& setup, std::ostream& out, std::ostream& err) {
     const ModelInfo& info = setup.model->base().info();
     const EnsembleTable table = ReadEnsemble(ensemble_);
+    // Each run's result, its row of the CSV and its JSON: about 2 KB.
+    constexpr double kRunBytes = 2e3;
+    if (static_cast<double>(table.rows.size()) * kRunBytes > MemoryBudget(sim_.max_memory))
+      throw InputError(fmt::format("{}: {} runs would take about {}; {}", ensemble_,
+                                   table.rows.size(), FormatBytes(table.rows.size() * kRunBytes),
+                                   MemoryBudgetHint(sim_.max_memory)));
     struct Target {
       char kind;
       int index;
@@ -187,7 +214,7 @@ class SimulateCommand : public Command {
       }
     }
     SimulationOptions options = setup.options;
-    options.output_step = -1;
+    options.record_samples = false;
     ProgressBar bar(err, "simulate", static_cast<int64_t>(problems.size()), ShowProgress(sim_));
     const auto results =
         SimulateEnsemble(problems, options, sim_.threads, [&](int64_t done) { bar.Update(done); });

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "bifctl/io/progress.hpp"
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
 
@@ -21,32 +22,46 @@ void AddSimulationOptions(CLI::App* cmd, SimulationArgs* a, bool t_required) {
                   "dopri5 (adaptive, non-stiff), rosenbrock4 (adaptive, stiff, exact "
                   "Jacobian), rk4 (fixed step --dt)")
       ->capture_default_str();
-  cmd->add_option("--rtol", a->rtol, "relative tolerance")->capture_default_str();
-  cmd->add_option("--atol", a->atol, "absolute tolerance")->capture_default_str();
-  cmd->add_option("--dt", a->dt, "step of rk4");
-  cmd->add_option("--initial-step", a->initial_step, "first step (default: automatic)");
-  cmd->add_option("--max-step", a->max_step, "largest step (default: no limit)");
+  cmd->add_option("--rtol", a->rtol, "relative tolerance")
+      ->capture_default_str()
+      ->check(IsNonNegative());
+  cmd->add_option("--atol", a->atol, "absolute tolerance")
+      ->capture_default_str()
+      ->check(IsNonNegative());
+  cmd->add_option("--dt", a->dt, "step of rk4")->check(IsPositive());
+  cmd->add_option("--initial-step", a->initial_step, "first step (default: automatic)")
+      ->check(IsPositive());
+  cmd->add_option("--max-step", a->max_step, "largest step (default: no limit)")
+      ->check(IsPositive());
   cmd->add_option("--event", a->events,
                   "an event: \"LHS = RHS\" (crossing), \"LHS > RHS\" or \"LHS < RHS\" "
                   "(limit); then optionally \"if GLHS > GRHS\" (guard; also <, >=, <=) and "
                   "flags \", up\", \", down\", \", stop\", \", name=LABEL\". Example: "
                   "--event \"abs(phi) > 1.5, stop\"");
   cmd->add_option("--event-tol", a->event_tolerance, "accuracy of event times")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--window", a->window,
                   "length of the tail used to decide the steady state (default: a quarter "
-                  "of the run)");
+                  "of the run)")
+      ->check(IsPositive());
   cmd->add_option("--eq-tol", a->equilibrium_tolerance,
                   "equilibrium: largest range over the window, times max(1, |x|)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--orbit-tol", a->orbit_tolerance,
                   "periodic orbit: largest relative change between cycles")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsPositive());
   cmd->add_option("--min-cycles", a->min_cycles, "periodic orbit: cycles needed in the window")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(IsCount(1, 1000000));
   cmd->add_option("--bound", a->bound, "diverged when some |x_i| exceeds this")
-      ->capture_default_str();
-  cmd->add_option("--threads", a->threads, "threads for ensembles (default: every core)");
+      ->capture_default_str()
+      ->check(IsPositive());
+  cmd->add_option("--threads", a->threads, "threads for ensembles (default: every core)")
+      ->check(IsCount(0, kMaxThreads));
+  AddMemoryOption(cmd, &a->max_memory);
   AddQuietOption(cmd, &a->quiet);
 }
 
@@ -116,7 +131,22 @@ SimulationSetup PrepareSimulation(const CommonArgs& common, const SimulationArgs
   o.steady_state.divergence_bound = a.bound;
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
-  if (a.threads < 0) throw InputError("--threads must not be negative");
+  if (a.threads < 0 || a.threads > kMaxThreads)
+    throw InputError(
+        fmt::format("--threads {}: from 0 (every core) to {}", a.threads, kMaxThreads));
+  // The samples, and what the outputs make of them, are known now: they
+  // must fit, and the run keeps the rest of the budget (for its
+  // steady-state window and events, which grow as it goes).
+  const int n = s.model->info().state_count(), m = s.model->info().input_count();
+  const double budget = MemoryBudget(a.max_memory);
+  const double samples = SimulationSampleBytes(o, n, m);
+  const double outputs = samples * a.output_cost;
+  if (samples + outputs > budget)
+    throw InputError(fmt::format(
+        "the {:.0f} samples of the time history would take about {} with the outputs asked "
+        "for; {}: a larger --output-step or a shorter run (--t)",
+        SimulationSampleCount(o), FormatBytes(samples + outputs), MemoryBudgetHint(a.max_memory)));
+  o.max_memory = budget - outputs;
   // The right-hand side with the driven inputs, at the start.
   OperatingPoint at = s.at;
   at.p.conservativeResize(at.p.size() + 1);

@@ -3,6 +3,8 @@
 // trim point, and optionally the trim continued in one quantity (--sweep).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
 #include <ostream>
 
 #include "bifctl/aircraft/f16.hpp"
@@ -40,8 +42,12 @@ class TrimCommand : public Command {
     cmd->add_option("--sweep", sweep_, "continue the trim in this given quantity");
     cmd->add_option("--to", to_, "end value of --sweep");
     cmd->add_option("--ds-max", ds_max_, "maximum arclength step of --sweep")
-        ->capture_default_str();
-    cmd->add_option("--every", every_, "print every N-th point of --sweep")->capture_default_str();
+        ->capture_default_str()
+        ->check(IsPositive());
+    cmd->add_option("--every", every_, "print every N-th point of --sweep")
+        ->capture_default_str()
+        ->check(IsCount(0, std::numeric_limits<int>::max()));
+    AddMemoryOption(cmd, &max_memory_);
     return cmd;
   }
 
@@ -121,12 +127,18 @@ class TrimCommand : public Command {
          std::vector<double>(point.p.data(), point.p.data() + point.p.size())},
         {"stability", stability}};
     std::string csv;
+    bool sweep_memory_limit = false;
+    std::string sweep_message;
     if (!sweep_.empty()) {
       const int parameter = info.ParameterIndex(sweep_);
       const double from = e.point.p[parameter];
       const double to = ParseOptionValue(to_, "--to");
       BranchArgs b;
       b.ds_max = ds_max_;
+      b.ds = std::min(b.ds, ds_max_);
+      b.max_memory = max_memory_;
+      b.output_cost =
+          kBranchOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(), false);
       const ContinuationOptions co = MakeContinuationOptions(b, from, to);
       ContinuationOptions options = co;
       options.detect_bifurcations = true;
@@ -158,8 +170,15 @@ class TrimCommand : public Command {
         out << row << fmt::format("  {} (max Re {:.3g}) {}\n", st, max_real, ToString(bp.type));
       }
       j["sweep"] = ToJson(info, branch);
+      sweep_memory_limit = branch.termination == ContinuationTermination::kMemoryLimit;
+      if (sweep_memory_limit) sweep_message = branch.message;
     }
     WriteOutputs(args_, j, csv);
+    if (sweep_memory_limit) {
+      err << "error: the sweep stopped early: " << sweep_message << "; "
+          << MemoryBudgetHint(max_memory_) << "\n";
+      return 1;
+    }
     return 0;
   }
 
@@ -170,6 +189,7 @@ class TrimCommand : public Command {
   std::string sweep_, to_;
   double ds_max_ = 0.05;
   int every_ = 0;
+  std::string max_memory_;
 };
 
 }  // namespace

@@ -50,6 +50,8 @@ std::string ToString(ContinuationTermination t) {
       return "step_too_small";
     case ContinuationTermination::kSingular:
       return "singular";
+    case ContinuationTermination::kMemoryLimit:
+      return "memory_limit";
   }
   return "";
 }
@@ -59,8 +61,10 @@ bool ContinuationOptions::IsValid(std::string* why) const {
     *why = std::move(text);
     return false;
   };
-  if (!(min_step > 0)) return fail("the minimum step must be positive");
-  if (!(max_step >= min_step)) return fail("the maximum step must be at least the minimum step");
+  if (!(min_step > 0) || !std::isfinite(min_step))
+    return fail("the minimum step must be a positive number");
+  if (!(max_step >= min_step) || !std::isfinite(max_step))
+    return fail("the maximum step must be a number at least the minimum step");
   if (!(initial_step >= min_step && initial_step <= max_step))
     return fail(
         fmt::format("the initial step {} must lie between the "
@@ -73,7 +77,14 @@ bool ContinuationOptions::IsValid(std::string* why) const {
   if (!(newton_tolerance > 0)) return fail("the Newton tolerance must be > 0");
   if (newton_max_iterations < 1) return fail("the Newton iteration limit must be >= 1");
   if (!(locate_tolerance > 0)) return fail("the location tolerance must be positive");
+  if (!(max_memory > 0)) return fail("the memory budget must be positive");
   return true;
+}
+
+double BranchPointBytes(int state_count) {
+  const double n = state_count;
+  return 2.0 * sizeof(BranchPoint) + HeapBlockBytes(8 * n) + HeapBlockBytes(8 * (n + 1)) +
+         HeapBlockBytes(16 * n);
 }
 
 OperatingPoint Branch::At(int index) const {
@@ -120,6 +131,7 @@ struct Continuation::State {
   double step = 0.0;
   int steps = 0;
   int n = 0;
+  double point_bytes = 0.0;  // BranchPointBytes(n)
 
   OperatingPoint AtY(const Eigen::VectorXd& y) const {
     OperatingPoint at = branch.base;
@@ -438,6 +450,7 @@ Continuation::Continuation(ModelPtr model, const OperatingPoint& start, int para
   s.parameter = parameter;
   s.options = options;
   s.n = static_cast<int>(start.x.size());
+  s.point_bytes = BranchPointBytes(s.n);
   s.step = options.initial_step;
   const ModelInfo& info = s.model->info();
   if (parameter < 0 || parameter >= info.parameter_count())
@@ -494,6 +507,18 @@ void Continuation::Step() {
   if (s.steps >= o.max_steps) {
     branch.termination = ContinuationTermination::kMaxSteps;
     branch.message = fmt::format("stopped after the maximum of {} steps", o.max_steps);
+    branch.points.back().type = PointType::kEnd;
+    return;
+  }
+  // A step adds a point (and one per event, rarely more than one): stop
+  // before the points pass the budget.
+  if (static_cast<double>(branch.points.size() + 2) * s.point_bytes > o.max_memory) {
+    branch.termination = ContinuationTermination::kMemoryLimit;
+    branch.message = fmt::format(
+        "stopped at the memory budget of {}: the {} points kept take {} (at {} = {:.10g})",
+        FormatBytes(o.max_memory), branch.points.size(),
+        FormatBytes(static_cast<double>(branch.points.size()) * s.point_bytes),
+        branch.parameter_name, s.current.y[n]);
     branch.points.back().type = PointType::kEnd;
     return;
   }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/linalg/all_finite.hpp"
 #include "bifctl/linalg/fixed_dimension.hpp"
 #include "bifctl/linalg/small_buffer.hpp"
@@ -33,6 +35,41 @@ CondensedSolver::CondensedSolver(int dimension, int ntst, int ncol, int extra)
   border_end_.assign(static_cast<size_t>(e_) * n_, 0.0);
   border_fill_.assign(static_cast<size_t>(e_) * e_, 0.0);
   row_ready_.assign(e_, 0);
+}
+
+double CondensedSolver::StorageBytes(int dimension, int ntst, int ncol, int extra) {
+  const double n = dimension, N = ntst, e = extra;
+  const double rows = ncol * n, cols = (ncol + 1) * n + e, interior = (ncol - 1) * n;
+  const double stride = std::ceil(cols / kChunk) * kChunk;
+  const double lower_stride = std::ceil(rows / kChunk) * kChunk;
+  const double steps = std::max(N - 1, 0.0);
+  // Elements of every array, doubles and ints (pivots) apart.
+  const double doubles = N * rows * stride + N * interior * lower_stride + N * interior +
+                         steps * 2 * n * (3 * n + e) + 3 * steps * n + N * e * interior +
+                         N * e * n + (N + 1) * n + 3 * e * n + e * e +
+                         rows * N +             // rhs_work_: one right-hand side per interval
+                         n * std::max(N, 1.0);  // t_work_
+  const double ints = N * interior;
+  // Each array is one heap block (about 20 of them); the final n x n and
+  // (2n + e)-square matrices are small.
+  return 8 * doubles + 4 * ints + e + 20 * HeapBlockBytes(0) +
+         8 * (3 * n * n + n * e + (2 * n + e) * (2 * n + e + 1));
+}
+
+double CondensedSolver::allocated_bytes() const {
+  auto bytes = [](const auto& v) {
+    return static_cast<double>(v.capacity() *
+                               sizeof(typename std::decay_t<decltype(v)>::value_type));
+  };
+  const double vectors = bytes(blocks_) + bytes(lower_) + bytes(pivots_) + bytes(inverse_pivots_) +
+                         bytes(stage2_) + bytes(stage2_head_) + bytes(stage2_tau_) +
+                         bytes(stage2_inverse_) + bytes(border_interval_) + bytes(border_mesh_) +
+                         bytes(beta_) + bytes(border_start_) + bytes(border_end_) +
+                         bytes(border_fill_) + bytes(row_ready_);
+  const double matrices =
+      8.0 * (rhs_work_.size() + t_work_.size() + e_final_.size() + f_final_.size() +
+             g_final_.size() + final_lu_.matrixLU().size() + final_lu_.permutationP().size());
+  return vectors + matrices;
 }
 
 CondensedSolver::BlockMap CondensedSolver::Block(int j) {

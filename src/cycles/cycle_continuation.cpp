@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "bifctl/cycles/condensed_solver.hpp"
 #include "bifctl/cycles/mesh_adaptation.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -25,6 +26,8 @@ std::string ToString(CycleTermination t) {
       return "period_bound";
     case CycleTermination::kEquilibrium:
       return "reached_equilibrium";
+    case CycleTermination::kMemoryLimit:
+      return "memory_limit";
   }
   return "";
 }
@@ -35,13 +38,17 @@ bool CycleOptions::IsValid(std::string* why) const {
     return false;
   };
   if (ntst < 2) return fail(fmt::format("NTST = {}: at least 2 mesh intervals are needed", ntst));
+  if (ntst > kMaxCycleIntervals)
+    return fail(fmt::format("NTST = {}: at most {} mesh intervals", ntst, kMaxCycleIntervals));
   if (ncol < CollocationScheme::kMinColumns || ncol > CollocationScheme::kMaxColumns)
     return fail(
         fmt::format("NCOL = {}: the number of collocation points must lie between {} and {}", ncol,
                     CollocationScheme::kMinColumns, CollocationScheme::kMaxColumns));
   if (adapt_every < 0) return fail("the mesh adaptation interval must be >= 0");
-  if (!(min_step > 0)) return fail("the minimum step must be positive");
-  if (!(max_step >= min_step)) return fail("the maximum step must be at least the minimum step");
+  if (!(min_step > 0) || !std::isfinite(min_step))
+    return fail("the minimum step must be a positive number");
+  if (!(max_step >= min_step) || !std::isfinite(max_step))
+    return fail("the maximum step must be a number at least the minimum step");
   if (!(initial_step >= min_step && initial_step <= max_step))
     return fail(
         fmt::format("the initial step {} must lie between the minimum {} and maximum {} steps",
@@ -49,14 +56,71 @@ bool CycleOptions::IsValid(std::string* why) const {
   if (max_steps < 1) return fail("the maximum number of steps must be >= 1");
   if (!(parameter_min < parameter_max)) return fail("the parameter range is empty");
   if (direction != 1 && direction != -1) return fail("the direction must be +1 or -1");
-  if (!(period_weight >= 0)) return fail("the period weight must be >= 0");
+  if (!(period_weight >= 0) || !std::isfinite(period_weight))
+    return fail("the period weight must be a number >= 0");
   if (!(max_period > 0)) return fail("the period bound must be > 0");
   if (!(max_period_ratio > 1)) return fail("the period growth bound must be > 1");
-  if (!(newton_tolerance > 0)) return fail("the Newton tolerance must be > 0");
+  if (!(newton_tolerance > 0) || !(newton_tolerance < 1))
+    return fail("the Newton tolerance must lie in (0, 1)");
   if (newton_max_iterations < 2) return fail("the Newton iteration limit must be >= 2");
-  if (!(locate_tolerance > 0)) return fail("the location tolerance must be positive");
+  if (!(locate_tolerance > 0) || !(locate_tolerance < 1))
+    return fail("the location tolerance must lie in (0, 1)");
   if (!(multiplier_tolerance > 0)) return fail("the multiplier tolerance must be positive");
+  for (double v : user_values)
+    if (!std::isfinite(v)) return fail("the user values (UZ) must be finite");
+  if (!(max_memory > 0)) return fail("the memory budget must be positive");
   return true;
+}
+
+namespace {
+// Orbit-sized arrays (NTST NCOL + 1 nodes of n values, and a mesh) alive
+// during a step: the current and next points' states, tangents, recorded
+// orbits and rows, the previous tangent, the corrector's iterates and
+// residuals, the location's best point, mesh adaptation's copies. HP115 at
+// NTST 20000 and 40000 peaks at 16.1 KB per interval, the two solvers' 12.4
+// KB and about 25 such arrays; 30 leave a margin (16.5 KB estimated).
+constexpr double kWorkOrbits = 30;
+}  // namespace
+
+double EstimateCycleMemory(int state_count, const CycleOptions& options) {
+  const double orbit = 8.0 * state_count * (static_cast<double>(options.ntst) * options.ncol + 1);
+  return 2 * CondensedSolver::StorageBytes(state_count, options.ntst, options.ncol, 2) +
+         kWorkOrbits * (orbit + 8.0 * (options.ntst + 1));
+}
+
+void CheckCycleOptions(int state_count, const CycleOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw InputError("cycle continuation options: " + why);
+  const double needed = EstimateCycleMemory(state_count, options);
+  if (needed > options.max_memory)
+    throw InputError(fmt::format(
+        "the collocation system of NTST {} x NCOL {} x {} states needs about {}, more than "
+        "the memory budget of {}: fewer mesh intervals (NTST) or collocation points (NCOL)",
+        options.ntst, options.ncol, state_count, FormatBytes(needed),
+        FormatBytes(options.max_memory)));
+  const double values = static_cast<double>(options.ntst) * options.ncol * state_count;
+  if (values > kMaxOrbitValues)
+    throw InputError(fmt::format(
+        "NTST {} x NCOL {} x {} states = {:.4g} values per orbit, more than the {:.4g} that "
+        "can be indexed: fewer mesh intervals",
+        options.ntst, options.ncol, state_count, values, kMaxOrbitValues));
+}
+
+double CyclePointBytes(int state_count, int ntst, int ncol, bool with_orbit) {
+  const double n = state_count;
+  double bytes = 2.0 * sizeof(CyclePoint) + 2 * HeapBlockBytes(8 * n) + HeapBlockBytes(16 * n);
+  if (with_orbit)
+    bytes += HeapBlockBytes(8 * n * (static_cast<double>(ntst) * ncol + 1)) +
+             HeapBlockBytes(8.0 * (ntst + 1));
+  return bytes;
+}
+
+double CycleBranch::StoredBytes() const {
+  const int n = static_cast<int>(base.x.size());
+  double bytes = 0.0;
+  for (const CyclePoint& p : points)
+    bytes += CyclePointBytes(n, p.orbit.ntst(), p.orbit.ncol, p.orbit.nodes.size() > 0);
+  return bytes;
 }
 
 int CycleBranch::CountOf(CyclePointType type) const {
@@ -140,6 +204,13 @@ struct CycleContinuation::State {
   int steps_since_adapt = 0;
   double first_period = 0.0;
   bool skip_events_once = false;
+  // Memory: the working storage (EstimateCycleMemory) and the points kept
+  // (CyclePointBytes each, their orbits taken off when dropped).
+  double working_bytes = 0.0;
+  double stored_bytes = 0.0;
+  double PointBytes(bool with_orbit) const {
+    return CyclePointBytes(system.dimension(), options.ntst, options.ncol, with_orbit);
+  }
 
   double Weighted(const CycleState& a, const CycleState& b) const {
     return system.InnerProduct(a.orbit, b.orbit) +
@@ -541,12 +612,11 @@ struct CycleContinuation::State {
 
 CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base, int parameter,
                                      const CycleStart& start, const CycleOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw InputError("cycle continuation options: " + why);
   const ModelInfo& info = model->info();
+  const int n = info.state_count();
+  CheckCycleOptions(n, options);
   if (parameter < 0 || parameter >= info.parameter_count())
     throw InputError("cycle continuation parameter index out of range");
-  const int n = info.state_count();
   if (start.guess.orbit.dimension() != n)
     throw InputError(fmt::format("the starting orbit has {} components, the model {} states",
                                  start.guess.orbit.dimension(), n));
@@ -555,6 +625,7 @@ CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base,
   state_ = std::make_unique<State>(std::move(model), base, parameter, options);
   State& s = *state_;
   s.step = options.initial_step;
+  s.working_bytes = EstimateCycleMemory(n, options);
   s.branch.parameter = parameter;
   s.branch.parameter_name = info.parameters[parameter].name;
   s.branch.base = base;
@@ -602,6 +673,7 @@ CycleContinuation::CycleContinuation(ModelPtr model, const OperatingPoint& base,
   s.current = std::move(*first);
   s.first_period = s.current.y.orbit.period;
   s.branch.points.push_back(s.MakePoint(s.current, CyclePointType::kStart, 0.0));
+  s.stored_bytes = s.PointBytes(true);
   s.PrepareStep();
   const double mu = s.current.y.parameter;
   if (mu < options.parameter_min || mu > options.parameter_max) {
@@ -629,6 +701,17 @@ void CycleContinuation::Step() {
   if (s.steps >= o.max_steps) {
     s.Finish(CycleTermination::kMaxSteps,
              fmt::format("stopped after the maximum of {} steps", o.max_steps));
+    return;
+  }
+  // A step adds a point with its orbit (and one per event): stop before the
+  // branch passes the budget.
+  if (s.working_bytes + s.stored_bytes + 2 * s.PointBytes(true) > o.max_memory) {
+    s.Finish(
+        CycleTermination::kMemoryLimit,
+        fmt::format("stopped at the memory budget of {}: the working storage takes {} and "
+                    "the {} points kept {} (at {} = {:.10g})",
+                    FormatBytes(o.max_memory), FormatBytes(s.working_bytes), branch.points.size(),
+                    FormatBytes(s.stored_bytes), branch.parameter_name, s.current.y.parameter));
     return;
   }
   // Every `adapt_every` steps the new point is put on a mesh that
@@ -767,12 +850,15 @@ void CycleContinuation::Step() {
     PeriodicOrbit& dropped = branch.points.back().orbit;
     dropped.nodes.resize(0, 0);
     dropped.mesh.resize(0);
+    s.stored_bytes -= s.PointBytes(true) - s.PointBytes(false);
   }
   for (auto& [sigma, point] : found) {
     branch.special.push_back(static_cast<int>(branch.points.size()));
     branch.points.push_back(std::move(point));
+    s.stored_bytes += s.PointBytes(true);
   }
   branch.points.push_back(s.MakePoint(*next, CyclePointType::kRegular, s0 + step_length));
+  s.stored_bytes += s.PointBytes(true);
   s.previous_t = s.current.t;
   s.previous_step = at_bound ? 0.0 : step_length;
   // Location analysed its iterates in next_solver: the next point's

@@ -16,6 +16,7 @@ CycleStart StartFromHopf(const Model& model, const HopfNormalForm& hopf,
                          const CycleOptions& options) {
   using Complex = std::complex<double>;
   const int n = static_cast<int>(hopf.point.x.size());
+  CheckCycleOptions(n, options);
   const double eps = options.initial_step * std::sqrt(2.0) / hopf.r.norm();
   const double mu = hopf.mu_c + hopf.mu2 * eps * eps;
   const double T0 = hopf.period();
@@ -52,6 +53,7 @@ CycleStart StartFromHopf(const Model& model, const HopfNormalForm& hopf,
 
 CycleStart StartFromOrbit(const OperatingPoint& at, int parameter, const PeriodicOrbit& orbit,
                           const CycleOptions& options) {
+  CheckCycleOptions(orbit.dimension(), options);
   PeriodicOrbit given = orbit;
   if (given.ncol != options.ncol) given = Remesh(given, given.mesh, options.ncol);
   CycleStart start;
@@ -70,6 +72,7 @@ CycleStart StartFromPeriodDoubling(const Model& model, const CycleBranch& branch
                                    const CycleOptions& options) {
   if (point_index < 0 || point_index >= static_cast<int>(branch.points.size()))
     throw InputError("period-doubling point index out of range");
+  CheckCycleOptions(model.info().state_count(), options);
   const CyclePoint& point = branch.points[point_index];
   // A non-owning pointer: the system lives only in this call.
   const ModelPtr model_ptr(ModelPtr(), &model);

@@ -6,6 +6,7 @@
 
 #include "bifctl/aircraft/aircraft_file.hpp"
 #include "bifctl/aircraft/f16.hpp"
+#include "bifctl/limits/paths.hpp"
 #include "bifctl/model/cpp_model.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/text_model.hpp"
@@ -145,7 +146,12 @@ ModelPtr LoadModel(const std::string& name_or_path) {
   if (name_or_path == "lorenz") return std::make_shared<CppModel<LorenzModel>>();
   if (name_or_path == "brusselator") return std::make_shared<CppModel<BrusselatorModel>>();
   if (ModelPtr f16 = MakeF16Model(name_or_path)) return f16;
-  if (!std::filesystem::exists(name_or_path)) {
+  std::error_code error;
+  const bool exists = std::filesystem::exists(name_or_path, error);
+  if (error && error != std::errc::no_such_file_or_directory)
+    throw InputError({name_or_path, 0, 0}, "cannot open the model file: " +
+                                               DescribeOpenFailure(name_or_path, error.value()));
+  if (!exists) {
     std::string names;
     for (const auto& n : BuiltinModelNames()) names += (names.empty() ? "" : ", ") + n;
     throw InputError({name_or_path, 0, 0}, fmt::format("no such model file, and not a built-in "

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -126,7 +127,7 @@ BasinResult ComputeBasin(const SimulationProblem& base, const SimulationOptions&
   if (!basin.IsValid(&why)) throw InputError(why);
   SimulationOptions run_options = options;
   run_options.stop_when_settled = true;
-  run_options.output_step = -1;
+  run_options.record_samples = false;
   if (!run_options.IsValid(&why)) throw InputError(why);
 
   BasinResult result;
@@ -157,6 +158,21 @@ BasinResult ComputeBasin(const SimulationProblem& base, const SimulationOptions&
   }
 
   const int64_t count = static_cast<int64_t>(result.points.size());
+  // What every point keeps (its outcome with the verdict's vectors and
+  // message, its statistics, its place in the map) must fit into the
+  // budget; the runs at the same time share the rest.
+  const double n = base.start.x.size();
+  const double per_point = sizeof(BasinPoint) + sizeof(Outcome) + sizeof(SimulationStats) +
+                           6 * HeapBlockBytes(16 * n) + HeapBlockBytes(120);
+  const double kept = static_cast<double>(count) * per_point;
+  if (kept > options.max_memory)
+    throw InputError(fmt::format(
+        "the basin's {} initial conditions keep about {}, more than the memory budget of {}: "
+        "fewer points",
+        count, FormatBytes(kept), FormatBytes(options.max_memory)));
+  run_options.max_memory = std::max(1.0, options.max_memory - kept) /
+                           static_cast<double>(std::max<int64_t>(
+                               1, std::min<int64_t>(ThreadCount(basin.threads), count)));
   std::vector<Outcome> outcomes(count);
   std::vector<SimulationStats> stats(count);
   ParallelFor(

@@ -68,9 +68,14 @@ std::vector<SimulationResult> SimulateEnsemble(const std::vector<SimulationProbl
                                                const SimulationOptions& options, int threads,
                                                const std::function<void(int64_t)>& progress) {
   std::vector<SimulationResult> results(problems.size());
+  const int64_t count = static_cast<int64_t>(problems.size());
+  // The runs at the same time share the memory budget.
+  SimulationOptions run_options = options;
+  run_options.max_memory /=
+      static_cast<double>(std::max<int64_t>(1, std::min<int64_t>(ThreadCount(threads), count)));
   ParallelFor(
-      static_cast<int64_t>(problems.size()), threads,
-      [&](int64_t i) { results[i] = Simulate(problems[i], options); }, progress);
+      count, threads, [&](int64_t i) { results[i] = Simulate(problems[i], run_options); },
+      progress);
   return results;
 }
 

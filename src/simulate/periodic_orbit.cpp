@@ -14,7 +14,7 @@ SimulatedOrbit SimulatePeriodicOrbit(std::shared_ptr<const DrivenModel> model,
                                      int samples_per_period) {
   SimulationOptions settle = options;
   settle.stop_when_settled = true;
-  settle.output_step = -1;
+  settle.record_samples = false;
   SimulationProblem problem{model, start, {}};
   const SimulationResult run = Simulate(problem, settle);
   const SteadyState& s = run.steady_state;
@@ -39,6 +39,7 @@ SimulatedOrbit SimulatePeriodicOrbit(std::shared_ptr<const DrivenModel> model,
   one.t0 = 0.0;
   one.t_end = s.period;
   one.output_step = s.period / std::max(samples_per_period, 1);
+  one.record_samples = true;
   problem.start.x = s.section_point;
   const SimulationResult cycle = Simulate(problem, one);
   if (cycle.failed()) throw NumericalError("sampling the orbit failed: " + cycle.message);

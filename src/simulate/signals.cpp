@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cerrno>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "bifctl/limits/paths.hpp"
+#include "bifctl/limits/utf8.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/values.hpp"
 
@@ -88,12 +91,22 @@ std::vector<double> Signal::Breakpoints() const {
 
 TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column) {
   std::ifstream in(path);
-  if (!in) throw InputError({path, 0, 0}, "cannot open the time series file");
+  if (!in)
+    throw InputError({path, 0, 0},
+                     "cannot open the time series file: " + DescribeOpenFailure(path, errno));
   std::string line;
   int line_number = 0;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line)) {
+  // Every line is UTF-8 (the header's names reach the outputs).
+  auto next_line = [&] {
+    if (!std::getline(in, line)) return false;
     ++line_number;
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError({path, line_number, static_cast<int>(*at) + 1}, "not valid UTF-8 text",
+                       EscapeInvalidUtf8(line));
+    return true;
+  };
+  std::vector<std::string> header;
+  while (header.empty() && next_line()) {
     if (!Trim(line).empty()) header = Split(line, ',');
   }
   if (header.size() < 2)
@@ -115,8 +128,7 @@ TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column)
   }
   TimeSeries series;
   series.source = fmt::format("{} (column '{}')", path, header[value_column]);
-  while (std::getline(in, line)) {
-    ++line_number;
+  while (next_line()) {
     if (Trim(line).empty()) continue;
     const auto cells = Split(line, ',');
     if (cells.size() != header.size())

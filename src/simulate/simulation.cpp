@@ -424,9 +424,11 @@ bool SimulationOptions::IsValid(std::string* why) const {
     return fail("the start and end times must be finite");
   if (!(t_end > t0))
     return fail(fmt::format("the end time ({}) must be after the start ({})", t_end, t0));
-  if (!std::isfinite(output_step)) return fail("the output step must be finite");
-  if (output_step > 0 && (t_end - t0) / output_step > 5e7)
+  if (!(output_step >= 0) || !std::isfinite(output_step))
+    return fail("the output step must be a positive number (or 0 for 1000 intervals)");
+  if (record_samples && output_step > 0 && (t_end - t0) / output_step > 5e7)
     return fail("the output step gives more than 50 million samples");
+  if (!(max_memory > 0)) return fail("the memory budget must be positive");
   if (!(event_tolerance > 0) || !std::isfinite(event_tolerance))
     return fail("the event tolerance must be positive");
   if (!integrator.IsValid(why)) return false;
@@ -450,8 +452,24 @@ std::string ToString(SimulationTermination t) {
       return "step size too small";
     case SimulationTermination::kMaxSteps:
       return "too many steps";
+    case SimulationTermination::kMemoryLimit:
+      return "memory limit";
   }
   return "";
+}
+
+double SimulationSampleCount(const SimulationOptions& options) {
+  if (!options.record_samples) return 0.0;
+  const double span = options.t_end - options.t0;
+  const double step = options.output_step > 0 ? options.output_step : span / 1000;
+  // The regular samples, one at t_end and one where the run stops.
+  return std::floor(span / step + 1e-9) + 3;
+}
+
+double SimulationSampleBytes(const SimulationOptions& options, int state_count, int input_count) {
+  // Held twice at the end: the run's buffers, copied into the result's
+  // matrices (and the buffers grow by doubling: up to as much again).
+  return SimulationSampleCount(options) * 8.0 * (1 + state_count + input_count) * 3;
 }
 
 SimulationResult Simulate(const SimulationProblem& problem, const SimulationOptions& options) {
@@ -464,6 +482,13 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
   if (problem.start.x.size() != n || problem.start.p.size() != info.parameter_count() ||
       problem.start.u.size() != m)
     throw InputError("the starting point does not match the model's sizes");
+  const double sample_bytes = SimulationSampleBytes(options, n, m);
+  if (sample_bytes > options.max_memory)
+    throw InputError(fmt::format(
+        "the {:.0f} samples of the time history ({} states and {} inputs each) would take {}, "
+        "more than the memory budget of {}: a larger output step or a shorter run",
+        SimulationSampleCount(options), n, m, FormatBytes(sample_bytes),
+        FormatBytes(options.max_memory)));
 
   RightHandSide rhs(model, problem.start);
   std::unique_ptr<Stepper> stepper = MakeStepper(&rhs, options.integrator, model.time_dependent());
@@ -480,7 +505,7 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
   // Samples.
   const double sample_step = options.output_step > 0 ? options.output_step : span / 1000;
   const long long sample_count =
-      options.output_step < 0 ? 0
+      !options.record_samples ? 0
                               : static_cast<long long>(std::floor(span / sample_step + 1e-9)) + 1;
   long long next_sample = 0;
   auto sample_time = [&](long long k) {
@@ -539,6 +564,8 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
     }
     return b;
   };
+  // An event record: the record, its state and its name on the heap.
+  const double event_bytes = sizeof(EventRecord) + HeapBlockBytes(8.0 * n) + HeapBlockBytes(32);
   auto record_event = [&](int index, double t, const double* x, bool stops) {
     EventRecord r;
     r.event = index;
@@ -625,6 +652,32 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
         break;
       }
       ++result.stats.accepted_steps;
+      // What the run keeps, every 256 steps (a few hundred steps add a few
+      // KB at most).
+      if ((result.stats.accepted_steps & 255) == 0) {
+        // Sizes, doubled for the buffers' growth: what they can come to.
+        const double samples =
+            16.0 *
+            static_cast<double>(result.times.size() + sample_states.size() + sample_inputs.size());
+        const double events = 2.0 * static_cast<double>(result.events.size()) * event_bytes;
+        if (window.StoredBytes() + samples + events > options.max_memory) {
+          // Where the run stops is a sample, as at any early end (t and x
+          // are still those of the previous step).
+          if (total_samples > 0 && (result.times.empty() || result.times.back() != t))
+            record_sample(t, x.data());
+          finish(SimulationTermination::kMemoryLimit,
+                 fmt::format(
+                     "stopped at t = {:.10g} at the memory budget of {}: the steady-state window "
+                     "({} steps since t = {:.6g}) takes {}, the {} samples {} and the {} events "
+                     "{} (with room for their buffers to double); a shorter window or run, or a "
+                     "larger output step",
+                     t, FormatBytes(options.max_memory), window.size(),
+                     window.size() > 0 ? window.time(0) : t, FormatBytes(window.StoredBytes()),
+                     result.times.size(), FormatBytes(samples), result.events.size(),
+                     FormatBytes(events)));
+          break;
+        }
+      }
       const double t_prev = stepper->previous_time(), t_now = stepper->time();
       const double* x_now = stepper->state();
 
@@ -759,6 +812,7 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
       break;
     case SimulationTermination::kStepSizeTooSmall:
     case SimulationTermination::kMaxSteps:
+    case SimulationTermination::kMemoryLimit:
       s.kind = SteadyStateKind::kUndecided;
       s.message = result.message;
       break;

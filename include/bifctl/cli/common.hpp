@@ -35,6 +35,12 @@ struct BranchArgs {
   double ds = 0.01, ds_min = 1e-8, ds_max = 0.05;
   int max_steps = 2000;
   double max_norm = 1e6;
+  // --max-memory: the most memory the results may take (empty: the
+  // default, MemoryBudget("")).
+  std::string max_memory;
+  // The memory the command's outputs need per byte of the branches
+  // (OutputCosts::Of), set by the command: the branches get the rest.
+  double output_cost = 0.0;
   bool no_detect = false;
   bool switch_branches = false;
   int every = 0;
@@ -44,6 +50,45 @@ struct BranchArgs {
   double From(double current) const;
 };
 void AddBranchOptions(CLI::App* cmd, BranchArgs* args, bool to_required);
+
+// CLI11 checks for numeric options, whose messages say what is wanted: a
+// finite number, a positive one, one >= 0 (all finite), an integer in
+// [lo, hi].
+CLI::Validator IsFinite();
+CLI::Validator IsPositive();
+CLI::Validator IsNonNegative();
+CLI::Validator IsCount(long long lo, long long hi);
+
+// --max-memory SIZE on `cmd`, into *text.
+void AddMemoryOption(CLI::App* cmd, std::string* text);
+// The memory budget --max-memory gives, in bytes: its value ("2G",
+// "500M", ...) or DefaultMemoryBudget() when empty. InputError when the
+// text is malformed or asks for more than the machine has.
+double MemoryBudget(const std::string& text);
+
+// The memory a command's outputs need beside its results, per byte of
+// the results: what it builds whatever it writes (the JSON tree and CSV
+// text of a branch are built for every run of continue and hopf), and what
+// --json (the tree's text), --csv and --report add. The results themselves
+// may then take budget / (1 + cost).
+struct OutputCosts {
+  double always = 0.0, json = 0.0, csv = 0.0, report = 0.0;
+  double Of(bool with_json, bool with_csv, bool with_report) const {
+    return always + (with_json ? json : 0.0) + (with_csv ? csv : 0.0) +
+           (with_report ? report : 0.0);
+  }
+};
+// Measured as peak resident memory on HP115 (README, "Limits"), with a
+// margin: per byte of a branch of equilibria (BranchPointBytes), of a
+// branch of orbits (CycleBranch::StoredBytes; the JSON holds every orbit
+// or every multiplier and measure as a tree of values), and of a
+// simulation's samples (SimulationSampleBytes).
+inline constexpr OutputCosts kBranchOutputCosts{14.5, 4.0, 0.0, 9.0};
+inline constexpr OutputCosts kCycleOutputCosts{1.0, 20.0, 0.0, 10.0};
+inline constexpr OutputCosts kSampleOutputCosts{1.0, 1.5, 0.0, 4.5};
+
+// The hint an error about the memory budget ends with.
+std::string MemoryBudgetHint(const std::string& text);
 
 // Where to draw progress bars: `err` when it is a terminal (stderr) and
 // --quiet is not given, otherwise nowhere (nullptr), so that logs and pipes

@@ -31,7 +31,12 @@ struct CycleArgs {
   bool no_orbits = false;
   bool no_detect = false;
   int every = 0;
-  std::string csv_path;   // the cycle summary (--cycles-csv in continue)
+  std::string csv_path;  // the cycle summary (--cycles-csv in continue)
+  // The text of --max-memory (the command's branch options hold it) and the
+  // memory the outputs need per byte of the orbit branches (OutputCosts):
+  // the branches share the rest of the budget.
+  std::string max_memory;
+  double output_cost = 0.0;
   bool with_json = true;  // fill CycleReport::json (false: no --json given)
   // Keep every orbit (false when no output shows them: the JSON is not
   // written or --no-orbits).
@@ -45,15 +50,21 @@ struct CycleArgs {
 // --cycle-every.
 void AddCycleOptions(CLI::App* cmd, CycleArgs* args);
 
-// The options for a range [from, to] of the parameter.
-CycleOptions MakeCycleOptions(const CycleArgs& args, double from, double to);
+// The options for a range [from, to] of the parameter, for a model with
+// `state_count` states; InputError when they are invalid or the
+// collocation system cannot fit into the budget (CheckCycleOptions).
+// Commands call it first, before anything runs.
+CycleOptions MakeCycleOptions(const CycleArgs& args, int state_count, double from, double to);
 
 struct CycleReport {
   std::string text;
   std::vector<CycleBranch> branches;
   nlohmann::json json = nlohmann::json::array();
-  // A branch that ended early (step too small): the exit code is 1.
+  // A branch that ended early (step too small, memory budget): the exit
+  // code is 1.
   bool failed = false;
+  // The memory the branches take (CycleBranch::StoredBytes).
+  double held_bytes = 0.0;
 };
 
 // From each Hopf point (labels HB1.. as given), and with --switch-pd from

@@ -30,7 +30,14 @@ struct SimulationArgs {
   double bound = 1e6;
   int threads = 0;
   bool quiet = false;
+  // --max-memory, and the memory the command's outputs need per byte of the
+  // samples (OutputCosts, SimulationSampleBytes), set by the command: the
+  // run gets the rest.
+  std::string max_memory;
+  double output_cost = 0.0;
 };
+// The most threads --threads may ask for.
+inline constexpr int kMaxThreads = 1024;
 
 // `t_required`: --t is required (simulate) or defaults to args->t_end.
 void AddSimulationOptions(CLI::App* cmd, SimulationArgs* args, bool t_required);

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bifctl/continuation/equilibrium.hpp"
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
@@ -45,6 +46,10 @@ struct ContinuationOptions {
   bool detect_bifurcations = true;
   // Bifurcation points are located to this accuracy in the parameter.
   double locate_tolerance = 1e-10;
+  // The most memory the branch's points may take, in bytes
+  // (BranchPointBytes each): the branch stops there (kMemoryLimit) and keeps
+  // the points it has.
+  double max_memory = DefaultMemoryBudget();
   bool IsValid(std::string* why) const;
 };
 
@@ -55,7 +60,10 @@ enum class ContinuationTermination {
   kStateNormBound,
   kStepTooSmall,
   kSingular,
+  kMemoryLimit,  // the points reached ContinuationOptions::max_memory
 };
+// "running", "parameter_bound", "max_steps", "state_norm_bound",
+// "step_too_small", "singular", "memory_limit"
 std::string ToString(ContinuationTermination t);
 
 struct BranchPoint {
@@ -69,6 +77,11 @@ struct BranchPoint {
   Stability stability = Stability::kStable;
   PointType type = PointType::kRegular;
 };
+
+// The memory one point of a branch of a model with `state_count` states
+// takes: the point, its share of the vector's spare capacity (the vector
+// doubles, so up to as much again), and its three vectors on the heap.
+double BranchPointBytes(int state_count);
 
 struct Branch {
   int parameter = -1;

@@ -42,6 +42,13 @@ class CondensedSolver {
   int extra() const { return e_; }
   int node_count() const { return ntst_ * ncol_ + 1; }
 
+  // The memory a solver of these sizes holds once it has solved (its
+  // storage and work arrays, heap overhead included): for estimates before
+  // anything is allocated. allocated_bytes() is the same count for this
+  // solver, from the sizes it holds.
+  static double StorageBytes(int dimension, int ntst, int ncol, int extra);
+  double allocated_bytes() const;
+
   // The block of interval j, NCOL n rows by (NCOL + 1) n + e columns, in the
   // order the elimination needs: first the interior nodes i = 1..NCOL-1
   // (columns (i - 1) n ..), then node 0 (the left end), node NCOL (the right

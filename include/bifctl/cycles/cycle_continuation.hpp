@@ -25,6 +25,7 @@
 #include "bifctl/cycles/cycle_events.hpp"
 #include "bifctl/cycles/floquet.hpp"
 #include "bifctl/cycles/periodic_orbit.hpp"
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
 
@@ -64,8 +65,30 @@ struct CycleOptions {
   // false: only special points and the newest point keep their orbit (the
   // others their period and measures), for runs whose output has no orbits.
   bool keep_orbits = true;
+  // The most memory the branch may take, in bytes: the working storage
+  // (EstimateCycleMemory, checked before anything is allocated: an
+  // InputError when it does not fit) and the points kept (CyclePointBytes
+  // each, counted as they come: the branch stops there, kMemoryLimit, with
+  // the points it has).
+  double max_memory = DefaultMemoryBudget();
   bool IsValid(std::string* why) const;
 };
+
+// The largest NTST accepted (NTST NCOL + 1 nodes are counted in an int),
+// and the largest number of values of one orbit (NTST NCOL n), beyond which
+// products of indices of 32 bits could overflow.
+inline constexpr int kMaxCycleIntervals = 1 << 28;
+inline constexpr double kMaxOrbitValues = 1 << 28;
+
+// The memory a branch of orbits of a model with `state_count` states needs
+// before it grows: two condensed solvers (CondensedSolver::StorageBytes)
+// and the orbit-sized arrays a step works on, in bytes.
+double EstimateCycleMemory(int state_count, const CycleOptions& options);
+
+// InputError unless `options` are valid for a model with `state_count`
+// states and EstimateCycleMemory fits into options.max_memory. Starts and
+// the continuation call it before they allocate.
+void CheckCycleOptions(int state_count, const CycleOptions& options);
 
 enum class CycleTermination {
   kRunning,
@@ -74,9 +97,10 @@ enum class CycleTermination {
   kStepTooSmall,  // the corrector failed with the minimum step
   kPeriodBound,   // the period grew beyond the bound (homoclinic orbit?)
   kEquilibrium,   // the orbit shrank to a point (a Hopf point)
+  kMemoryLimit,   // the branch reached CycleOptions::max_memory
 };
 // "running", "parameter_bound", "max_steps", "step_too_small",
-// "period_bound", "reached_equilibrium"
+// "period_bound", "reached_equilibrium", "memory_limit"
 std::string ToString(CycleTermination t);
 
 struct CyclePoint {
@@ -92,6 +116,12 @@ struct CyclePoint {
   double Amplitude(int state) const { return measures.Amplitude(state); }
 };
 
+// The memory one point of a branch takes: the point, its share of the
+// vector's spare capacity, its measures and multipliers, and with
+// `with_orbit` its orbit (NTST intervals of NCOL nodes of `state_count`
+// states).
+double CyclePointBytes(int state_count, int ntst, int ncol, bool with_orbit);
+
 struct CycleBranch {
   int parameter = -1;
   std::string parameter_name;
@@ -102,6 +132,8 @@ struct CycleBranch {
   CycleTermination termination = CycleTermination::kRunning;
   std::string message;
   int CountOf(CyclePointType type) const;
+  // CyclePointBytes of every point, each with or without its orbit as it is.
+  double StoredBytes() const;
 };
 
 // How a branch begins (cycle_start.hpp makes these).

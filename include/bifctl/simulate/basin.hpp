@@ -81,8 +81,9 @@ struct BasinResult {
 
 // `base` gives the model, parameters, inputs, the fixed states and the
 // events; `options` the integration (t_end: longest run per point, the
-// steady-state window and tolerances). Runs in parallel; `progress(done)`
-// as in ParallelFor.
+// steady-state window and tolerances). Runs in parallel, sharing
+// options.max_memory as SimulateEnsemble's runs do; `progress(done)` as in
+// ParallelFor.
 BasinResult ComputeBasin(const SimulationProblem& base, const SimulationOptions& options,
                          const BasinOptions& basin,
                          const std::function<void(int64_t)>& progress = {});

@@ -22,7 +22,10 @@ int ThreadCount(int requested);
 void ParallelFor(int64_t count, int threads, const std::function<void(int64_t)>& body,
                  const std::function<void(int64_t)>& progress = {});
 
-// One Simulate per problem, in parallel, results in the same order.
+// One Simulate per problem, in parallel, results in the same order. The
+// runs at a time share options.max_memory: each may keep its share (the
+// budget divided by the number of threads), and one that reaches it stops
+// with kMemoryLimit (the one way the thread count can change a result).
 std::vector<SimulationResult> SimulateEnsemble(const std::vector<SimulationProblem>& problems,
                                                const SimulationOptions& options, int threads,
                                                const std::function<void(int64_t)>& progress = {});

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bifctl/limits/memory.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/simulate/driven_model.hpp"
 #include "bifctl/simulate/events.hpp"
@@ -24,8 +25,11 @@ struct SimulationOptions {
   double t0 = 0.0;
   double t_end = 10.0;
   // Samples every `output_step` from t0 (and at t_end, and where the run
-  // stops); 0: 1000 intervals; negative: no samples.
+  // stops); 0: 1000 intervals.
   double output_step = 0.0;
+  // Whether to keep the time history (the samples); without it a run keeps
+  // only where it ends, its events and the verdict.
+  bool record_samples = true;
   // Events are located to this accuracy in time.
   double event_tolerance = 1e-10;
   SteadyStateOptions steady_state;
@@ -34,8 +38,21 @@ struct SimulationOptions {
   // Check the steady state every half window and stop once it is an
   // equilibrium or a periodic orbit (t_end is then the longest run).
   bool stop_when_settled = false;
+  // The most memory the run may keep, in bytes: the samples (known in
+  // advance: Simulate refuses a run whose samples do not fit,
+  // SimulationSampleBytes) and what grows as the run goes, the steady-state
+  // window and the events (the run stops at the budget, kMemoryLimit, with
+  // what it has).
+  double max_memory = DefaultMemoryBudget();
   bool IsValid(std::string* why) const;
 };
+
+// How many samples a run of these options records (0 without
+// record_samples), and what they take in memory for a model with
+// `state_count` states and `input_count` inputs (time, states and inputs
+// of each, in the run's buffers and in the result).
+double SimulationSampleCount(const SimulationOptions& options);
+double SimulationSampleBytes(const SimulationOptions& options, int state_count, int input_count);
 
 struct SimulationProblem {
   std::shared_ptr<const DrivenModel> model;
@@ -53,6 +70,7 @@ enum class SimulationTermination {
   kNonFinite,
   kStepSizeTooSmall,
   kMaxSteps,
+  kMemoryLimit,  // what the run keeps reached SimulationOptions::max_memory
 };
 std::string ToString(SimulationTermination t);
 
@@ -75,11 +93,13 @@ struct SimulationResult {
   std::vector<EventRecord> events;
   SteadyState steady_state;
   SimulationStats stats;
-  // The run failed numerically (NaN, step size, step count).
+  // The run failed (NaN, step size, step count, memory); the samples up to
+  // where it stopped are kept.
   bool failed() const {
     return termination == SimulationTermination::kNonFinite ||
            termination == SimulationTermination::kStepSizeTooSmall ||
-           termination == SimulationTermination::kMaxSteps;
+           termination == SimulationTermination::kMaxSteps ||
+           termination == SimulationTermination::kMemoryLimit;
   }
 };
 

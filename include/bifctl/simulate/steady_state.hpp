@@ -95,6 +95,11 @@ class TrajectoryWindow {
   const double* rate(int k) const { return &f_[(first_ + k) * n_]; }
   // Hermite interpolant on segment k (time(k) <= t <= time(k + 1)).
   double Interpolate(int k, int i, double t) const;
+  // The memory the knots take, with room for the buffers to double as they
+  // grow (what they can come to before the next knot), in bytes.
+  double StoredBytes() const {
+    return 16.0 * static_cast<double>(t_.size() + x_.size() + f_.size());
+  }
 
  private:
   int n_;
