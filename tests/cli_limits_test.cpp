@@ -3,8 +3,11 @@
 // memory (refused, exit 2), results that grow to the memory budget (kept
 // and written, exit 1), numeric options out of range, a standard output
 // that cannot be written, and memory that runs out anyway.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -37,6 +40,32 @@ Result RunShell(std::string shell_command) {
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
+
+// Runs bifctl with `arguments` (no shell), its output to /dev/null; the
+// exit code and the peak resident memory of the process in bytes.
+std::pair<int, double> RunMeasured(const std::vector<std::string>& arguments) {
+  std::vector<char*> argv{const_cast<char*>(BIFCTL_BINARY)};
+  for (const auto& a : arguments) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execv(BIFCTL_BINARY, argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, usage.ru_maxrss * 1024.0};
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;  // its shadow memory and red zones count as resident
+#else
+constexpr bool kSanitized = false;
+#endif
 
 class CliLimits : public ::testing::Test {
  protected:
@@ -124,8 +153,10 @@ TEST_F(CliLimits, CollocationMeshesThatCannotFitAreRefusedBeforeAnythingRuns) {
   EXPECT_NE(r.output.find("more than the memory budget of"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("(--max-memory, default;"), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("Equilibrium branch"), std::string::npos);  // nothing ran
+  EXPECT_NE(r.output.find("needs about 1.65 TB"), std::string::npos) << r.output;
   r = RunBifctl("cycles hp115 --param alpha --from 0.1 --to 0.6 --ntst 200000 --max-memory 1G");
-  ExpectBadInput(r, "the collocation system of NTST 200000 x NCOL 4 x 4 states needs about");
+  ExpectBadInput(r,
+                 "the collocation system of NTST 200000 x NCOL 4 x 4 states needs about 3.29 GB");
   EXPECT_NE(r.output.find("the budget is 1.00 GB (--max-memory 1G;"), std::string::npos)
       << r.output;
   r = RunBifctl("continue hp115 --param alpha --from 0.1 --to 0.6 --cycles --ntst 100000000");
@@ -236,6 +267,34 @@ TEST_F(CliLimits, OrbitBranchesStopAtTheBudgetWithThePointsSoFar) {
             "memory_limit");
 }
 
+// The estimate of a collocation system against the peak resident memory
+// of a run (HP115, NTST 20000: 329 MB estimated, 16.5 KB per interval), and
+// a branch of two billion steps under a budget of 100 MB with its outputs.
+TEST_F(CliLimits, EstimatesAndBudgetsHoldForWhatTheProcessReallyTakes) {
+  if (kSanitized) GTEST_SKIP() << "a sanitizer's shadow memory counts as resident";
+  const Result refused =
+      RunBifctl("cycles hp115 --param alpha --from 0.1 --to 0.6 --ntst 20000 --max-memory 100M");
+  EXPECT_NE(refused.output.find("needs about 329 MB"), std::string::npos) << refused.output;
+  const auto [code, peak] =
+      RunMeasured({"cycles", "hp115", "--param", "alpha", "--from", "0.1", "--to", "0.6", "--hopf",
+                   "HB1", "--ntst", "20000", "--cycle-steps", "4"});
+  EXPECT_EQ(code, 0);
+  // The process itself (code, tables, the equilibrium branch) takes about
+  // 14 MB besides.
+  EXPECT_LT(peak, 329e6 + 20e6);
+  EXPECT_GT(peak, 0.85 * 329e6);
+  const auto [stopped, branch_peak] =
+      RunMeasured({"continue", "hp115",        "--param",     "alpha",      "--from",       "0.01",
+                   "--to",     "0.8",          "--max-steps", "2000000000", "--ds",         "1e-9",
+                   "--ds-min", "1e-10",        "--ds-max",    "1e-9",       "--max-memory", "100M",
+                   "--json",   Path("b.json"), "--csv",       Path("b.csv")});
+  EXPECT_EQ(stopped, 1);
+  // The results and their outputs within the budget, the process's own 14
+  // MB aside.
+  EXPECT_LT(branch_peak, 100e6 + 16e6);
+  EXPECT_GT(branch_peak, 60e6);
+}
+
 // simulate --output-step -1 exited 0 with a CSV of its header only.
 TEST_F(CliLimits, NumericOptionsOutOfRangeAreBadInputNamingTheOption) {
   struct Case {
@@ -255,7 +314,8 @@ TEST_F(CliLimits, NumericOptionsOutOfRangeAreBadInputNamingTheOption) {
       {sim + "--max-step -1", "--max-step: '-1' is not a positive number"},
       {sim + "--initial-step inf", "--initial-step: 'inf' is not a positive number"},
       {sim + "--event-tol 0", "--event-tol: '0' is not a positive number"},
-      {sim + "--window -5", "--window: '-5' is not a positive number"},
+      {sim + "--window -5", "the steady-state window must be positive"},
+      {sim + "--window inf", "the steady-state window must be positive"},
       {sim + "--eq-tol -1", "--eq-tol: '-1' is not a positive number"},
       {sim + "--orbit-tol 0", "--orbit-tol: '0' is not a positive number"},
       {sim + "--min-cycles 0", "--min-cycles: '0' is not a whole number from 1 to 1000000"},
@@ -274,7 +334,7 @@ TEST_F(CliLimits, NumericOptionsOutOfRangeAreBadInputNamingTheOption) {
       {"continue hp115 --param alpha --to 0.6 --from nan", "--from: 'nan' is not a number"},
       {branch + "--max-memory 12XB", "--max-memory 12XB: not a size in bytes"},
       {cycles + "--ntst 1", "--ntst: '1' is not a whole number from 2 to 268435456"},
-      {cycles + "--ncol 8", "--ncol: '8' is not a whole number from 2 to 7"},
+      {cycles + "--ncol 8", "NCOL = 8: the number of collocation points must lie between 2 and 7"},
       {cycles + "--adapt -1", "--adapt: '-1' is not a whole number"},
       {cycles + "--cycle-ds 0", "--cycle-ds: '0' is not a positive number"},
       {cycles + "--cycle-steps 0", "--cycle-steps: '0' is not a whole number"},
@@ -328,6 +388,7 @@ TEST_F(CliLimits, AStandardOutputThatCannotBeWrittenIsAnError) {
 // million runs under an address-space limit of 100 MB) is reported as what
 // it is, not as an internal error.
 TEST_F(CliLimits, RunningOutOfMemoryIsAClearMessage) {
+  if (kSanitized) GTEST_SKIP() << "a sanitizer's shadow memory does not fit under ulimit -v";
   std::string text = "phi\n";
   for (int k = 0; k < 3000000; ++k) text += "0.1\n";
   const std::string runs = Write("runs.csv", text);

@@ -325,15 +325,15 @@ TEST(ContinuationMemory, StopsAtTheBudgetWithThePointsOfTheUnlimitedBranch) {
   ASSERT_EQ(full.termination, ContinuationTermination::kParameterBound);
   ASSERT_GT(full.points.size(), 200u);
   const double point = BranchPointBytes(4);
-  o.max_memory = 100.5 * point;
+  o.max_memory = MemoryBudget::Bytes(100.5 * point);
   const Branch cut = Continue(model, start, model->info().ParameterIndex("alpha"), o);
   EXPECT_EQ(cut.termination, ContinuationTermination::kMemoryLimit);
   EXPECT_EQ(ToString(cut.termination), "memory_limit");
   // Stopped before the next step could pass the budget (a point and room
   // for an event).
-  EXPECT_LE((cut.points.size() + 2) * point, o.max_memory + 2 * point);
+  EXPECT_LE((cut.points.size() + 2) * point, o.max_memory.bytes() + 2 * point);
   EXPECT_GE(cut.points.size(), 97u);
-  EXPECT_LE(cut.points.size() * point, o.max_memory);
+  EXPECT_LE(cut.points.size() * point, o.max_memory.bytes());
   EXPECT_EQ(cut.points.back().type, PointType::kEnd);
   EXPECT_NE(
       cut.message.find("stopped at the memory budget of 45.0 KB: the 99 points kept take 44.4 KB"),
@@ -357,8 +357,9 @@ TEST(ContinuationMemory, OptionsRejectANonPositiveBudgetAndInfiniteSteps) {
   ContinuationOptions o;
   std::string why;
   EXPECT_TRUE(o.IsValid(&why));
-  EXPECT_EQ(o.max_memory, DefaultMemoryBudget());
-  o.max_memory = 0;
+  EXPECT_TRUE(o.max_memory.is_default());
+  EXPECT_EQ(o.max_memory.bytes(), DefaultMemoryBudget());
+  o.max_memory = MemoryBudget::Bytes(0);
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why, "the memory budget must be positive");
   o = ContinuationOptions();

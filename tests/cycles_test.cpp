@@ -366,13 +366,13 @@ TEST(CycleMemory, ABranchStopsAtTheBudgetWithThePointsOfTheUnlimitedBranch) {
   ASSERT_GT(full.points.size(), 30u);
   ASSERT_NE(full.termination, CycleTermination::kMemoryLimit);
   const double point = CyclePointBytes(2, o.ntst, o.ncol, true);
-  o.max_memory = EstimateCycleMemory(2, o) + 20.5 * point;
+  o.max_memory = MemoryBudget::Bytes(EstimateCycleMemory(2, o) + 20.5 * point);
   const CycleBranch cut = FromHopf(model, DefaultsWith(*model, "mu", 0.05), 0, o);
   EXPECT_EQ(cut.termination, CycleTermination::kMemoryLimit);
   EXPECT_EQ(ToString(cut.termination), "memory_limit");
   EXPECT_NE(cut.message.find("stopped at the memory budget of"), std::string::npos) << cut.message;
   // Stopped before the next step could pass it (a point and an event).
-  EXPECT_LE(cut.StoredBytes(), o.max_memory - EstimateCycleMemory(2, o));
+  EXPECT_LE(cut.StoredBytes(), o.max_memory.bytes() - EstimateCycleMemory(2, o));
   EXPECT_GE(cut.points.size(), 15u);
   for (size_t k = 0; k < cut.points.size(); ++k) {
     EXPECT_EQ(cut.points[k].parameter, full.points[k].parameter) << k;
@@ -404,7 +404,7 @@ TEST(CycleMemory, MeshesThatCannotFitAreRefusedBeforeAllocating) {
   o.ntst = 100000000;
   // 2 solvers of NTST x 16 x 24 doubles of blocks and more: about 100 GB.
   EXPECT_GT(EstimateCycleMemory(4, o), 6e10);
-  o.max_memory = 1e9;
+  o.max_memory = MemoryBudget::Bytes(1e9);
   try {
     StartFromHopf(*model, h, o);
     FAIL() << "no error";

@@ -43,6 +43,39 @@ TEST(MachineMemory, DefaultBudgetIsHalfThePhysicalMemoryAtMostNinetyPercentOfThe
   EXPECT_GT(budget, 0.0);
 }
 
+TEST(MemoryBudget, SharesAndWhatIsSpentCompose) {
+  const MemoryBudget b = MemoryBudget::Bytes(1000);
+  EXPECT_TRUE(b.IsValid());
+  EXPECT_FALSE(b.is_default());
+  EXPECT_EQ(b.bytes(), 1000.0);
+  EXPECT_TRUE(b.Fits(1000));
+  EXPECT_FALSE(b.Fits(1001));
+  // A quarter of what is left after 200: (1000 - 200) / 4.
+  const MemoryBudget c = b.Less(200).Share(0.25);
+  EXPECT_EQ(c.bytes(), 200.0);
+  EXPECT_TRUE(c.Fits(200));
+  EXPECT_FALSE(c.Fits(201));
+  // A quarter, then 50 of it spent.
+  EXPECT_EQ(b.Share(0.25).Less(50).bytes(), 200.0);
+  EXPECT_FALSE(b.Less(1500).Fits(0));
+  EXPECT_FALSE(MemoryBudget::Bytes(0).IsValid());
+  EXPECT_FALSE(MemoryBudget::Bytes(-1).IsValid());
+  EXPECT_FALSE(MemoryBudget::Bytes(NAN).IsValid());
+  EXPECT_FALSE(b.Share(0).IsValid());
+}
+
+TEST(MemoryBudget, TheDefaultIsTheMachinesAndSmallRequestsAlwaysFit) {
+  const MemoryBudget d;
+  EXPECT_TRUE(d.is_default());
+  EXPECT_TRUE(d.IsValid());
+  EXPECT_EQ(d.bytes(), DefaultMemoryBudget());
+  EXPECT_GE(DefaultMemoryBudget(), kAlwaysAvailable);
+  EXPECT_TRUE(d.Fits(kAlwaysAvailable));
+  EXPECT_TRUE(d.Fits(DefaultMemoryBudget()));
+  EXPECT_FALSE(d.Fits(DefaultMemoryBudget() + 1e6));
+  EXPECT_EQ(d.Share(0.5).Less(1e6).bytes(), 0.5 * DefaultMemoryBudget() - 1e6);
+}
+
 TEST(ByteSize, ParsesDecimalAndBinaryUnits) {
   EXPECT_EQ(ParseByteSize("1048576"), 1048576.0);
   EXPECT_EQ(ParseByteSize("2G"), 2e9);

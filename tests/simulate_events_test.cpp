@@ -65,6 +65,7 @@ TEST(Events, LimitStopsTheRunAtTheCrossing) {
   // |x| = |cos t| falls below 0.5 (a parameter) at t = pi / 3.
   SimulationOptions o = Accurate(10);
   o.output_step = 0.25;
+  o.record_samples = true;
   const SimulationResult r =
       Simulate(ProblemFromText(kOscillator, {}, {"abs(x) < level, stop, name=limit"}), o);
   EXPECT_EQ(r.termination, SimulationTermination::kStoppedByEvent);

@@ -269,7 +269,7 @@ TEST(SimulateMemory, ARunStopsAtTheBudgetWithItsSamplesSoFar) {
   o.output_step = 1e5;
   o.stop_when_settled = true;
   o.classify = true;
-  o.max_memory = 1e6;
+  o.max_memory = MemoryBudget::Bytes(1e6);
   const SimulationResult r = Simulate(ProblemFromText(kLinear), o);
   EXPECT_EQ(r.termination, SimulationTermination::kMemoryLimit) << r.message;
   EXPECT_EQ(ToString(r.termination), "memory limit");
@@ -288,7 +288,7 @@ TEST(SimulateMemory, ARunStopsAtTheBudgetWithItsSamplesSoFar) {
   SimulationOptions unlimited = o;
   unlimited.t_end = r.t_final;
   unlimited.stop_when_settled = false;
-  unlimited.max_memory = 1e12;
+  unlimited.max_memory = MemoryBudget::Bytes(1e12);
   const SimulationResult reference = Simulate(ProblemFromText(kLinear), unlimited);
   ASSERT_EQ(reference.termination, SimulationTermination::kReachedEnd);
   EXPECT_LT((r.x_final - reference.x_final).cwiseAbs().maxCoeff(), 1e-14);
@@ -303,7 +303,7 @@ TEST(SimulateMemory, SamplesThatCannotFitAreRefused) {
   EXPECT_EQ(SimulationSampleCount(o), 1e7 + 3);
   // Time, 2 states, no inputs: 3 doubles, three times over.
   EXPECT_EQ(SimulationSampleBytes(o, 2, 0), (1e7 + 3) * 8 * 3 * 3);
-  o.max_memory = 1e8;
+  o.max_memory = MemoryBudget::Bytes(1e8);
   try {
     Simulate(ProblemFromText(kLinear), o);
     FAIL() << "no error";
@@ -326,7 +326,7 @@ TEST(SimulateMemory, OptionsRejectANegativeOutputStep) {
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why, "the output step must be a positive number (or 0 for 1000 intervals)");
   o.output_step = 0;
-  o.max_memory = -1;
+  o.max_memory = MemoryBudget::Bytes(-1);
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why, "the memory budget must be positive");
 }

@@ -48,7 +48,7 @@ class BasinCommand : public Command {
         ->check(IsCount(0, 4000000));
     cmd->add_option("--seed", seed_, "seed of the random samples")
         ->capture_default_str()
-        ->check(IsCount(0, std::numeric_limits<long long>::max()));
+        ->check(IsUnsigned64());
     cmd->add_option("--cluster-tol", cluster_tolerance_,
                     "equilibria and orbits this close (relative) are one attractor")
         ->capture_default_str()

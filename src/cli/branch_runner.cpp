@@ -72,7 +72,7 @@ std::vector<Branch> ComputeBranches(const Setup& s, const BranchArgs& b, int par
       if (off.p[parameter] < options.parameter_min || off.p[parameter] > options.parameter_max)
         continue;
       ContinuationOptions share = options;
-      share.max_memory = std::max(options.max_memory - held, point_bytes);
+      share.max_memory = options.max_memory.Less(held);
       try {
         branches.push_back(ContinueWithProgress(s.model, off, parameter, share, progress,
                                                 Eigen::VectorXd(sign * t)));

@@ -83,6 +83,22 @@ CLI::Validator IsCount(long long lo, long long hi) {
       "", fmt::format("{}..{}", lo, hi));
 }
 
+CLI::Validator IsUnsigned64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        const bool digits = !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+          return std::isdigit(static_cast<unsigned char>(c));
+        });
+        if (digits) std::strtoull(text.c_str(), &end, 10);
+        if (!digits || errno == ERANGE)
+          return fmt::format("'{}' is not a whole number from 0 to 18446744073709551615", text);
+        return "";
+      },
+      "", "UINT64");
+}
+
 void AddMemoryOption(CLI::App* cmd, std::string* text) {
   cmd->add_option("--max-memory", *text,
                   "the most memory the results may take, outputs included, e.g. 2G or 500M "
@@ -91,8 +107,8 @@ void AddMemoryOption(CLI::App* cmd, std::string* text) {
                   "fit is refused");
 }
 
-double MemoryBudget(const std::string& text) {
-  if (text.empty()) return DefaultMemoryBudget();
+MemoryBudget MemoryBudgetFromOption(const std::string& text) {
+  if (text.empty()) return MemoryBudget();
   const auto bytes = ParseByteSize(text);
   if (!bytes)
     throw InputError(fmt::format(
@@ -103,12 +119,13 @@ double MemoryBudget(const std::string& text) {
     throw InputError(fmt::format(
         "--max-memory {}: more than this process can have ({}{})", text, FormatBytes(most),
         most < m.physical ? ", its address-space or cgroup limit" : " of physical memory"));
-  return *bytes;
+  return MemoryBudget::Bytes(*bytes);
 }
 
 std::string MemoryBudgetHint(const std::string& text) {
   return fmt::format("the budget is {} (--max-memory{}; the outputs take their share of it)",
-                     FormatBytes(MemoryBudget(text)), text.empty() ? ", default" : " " + text);
+                     FormatBytes(MemoryBudgetFromOption(text).bytes()),
+                     text.empty() ? ", default" : " " + text);
 }
 
 void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
@@ -237,7 +254,7 @@ ContinuationOptions MakeContinuationOptions(const BranchArgs& b, double from, do
     o.parameter_max = highest;
   }
   o.direction = to >= from ? +1 : -1;
-  o.max_memory = MemoryBudget(b.max_memory) / (1.0 + b.output_cost);
+  o.max_memory = MemoryBudgetFromOption(b.max_memory).Share(1.0 / (1.0 + b.output_cost));
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
   return o;

@@ -24,9 +24,9 @@ void AddCycleOptions(CLI::App* cmd, CycleArgs* a) {
   cmd->add_option("--ntst", a->ntst, "mesh intervals of the periodic orbits")
       ->capture_default_str()
       ->check(IsCount(2, kMaxCycleIntervals));
+  // Checked by CycleOptions::IsValid, which names NCOL and its range.
   cmd->add_option("--ncol", a->ncol, "Gauss collocation points per interval (2..7)")
-      ->capture_default_str()
-      ->check(IsCount(CollocationScheme::kMinColumns, CollocationScheme::kMaxColumns));
+      ->capture_default_str();
   cmd->add_option("--adapt", a->adapt, "re-equidistribute the mesh every N steps (0: fixed)")
       ->capture_default_str()
       ->check(IsCount(0, kMaxInt));
@@ -88,7 +88,7 @@ CycleOptions MakeCycleOptions(const CycleArgs& a, int state_count, double from, 
   o.parameter_max = std::max(from, to);
   o.direction = to >= from ? +1 : -1;
   for (const auto& text : a.user_values) o.user_values.push_back(ParseOptionValue(text, "--uz"));
-  o.max_memory = MemoryBudget(a.max_memory) / (1.0 + a.output_cost);
+  o.max_memory = MemoryBudgetFromOption(a.max_memory).Share(1.0 / (1.0 + a.output_cost));
   std::string why;
   if (!o.IsValid(&why)) throw InputError(why);
   try {
@@ -145,15 +145,16 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
   for (size_t q = 0; q < queue.size(); ++q) {
     Pending job = queue[q];
     // The branches share the budget: each gets what the earlier ones left.
-    job.options.max_memory = options.max_memory - report->held_bytes;
-    if (EstimateCycleMemory(n, job.options) +
-            CyclePointBytes(n, job.options.ntst, job.options.ncol, true) >
-        job.options.max_memory) {
+    job.options.max_memory = options.max_memory.Less(report->held_bytes);
+    if (!job.options.max_memory.Fits(
+            EstimateCycleMemory(n, job.options) +
+            CyclePointBytes(n, job.options.ntst, job.options.ncol, true))) {
       report->text += fmt::format(
           "\nPeriodic orbits from {}: not computed: the memory budget is spent ({} of {} kept by "
           "the branches before it; NTST {} needs {})\n",
-          job.start.origin, FormatBytes(report->held_bytes), FormatBytes(options.max_memory),
-          job.options.ntst, FormatBytes(EstimateCycleMemory(n, job.options)));
+          job.start.origin, FormatBytes(report->held_bytes),
+          FormatBytes(options.max_memory.bytes()), job.options.ntst,
+          FormatBytes(EstimateCycleMemory(n, job.options)));
       report->failed = true;
       continue;
     }
@@ -179,12 +180,13 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
         CycleOptions doubled = job.options;
         doubled.ntst = 2 * job.options.ntst;  // the doubled orbit keeps its resolution
         if (doubled.ntst > kMaxCycleIntervals ||
-            EstimateCycleMemory(n, doubled) > options.max_memory) {
+            !options.max_memory.Fits(EstimateCycleMemory(n, doubled))) {
           report->text += fmt::format(
               "  no switch at PD {} = {:.10g}: the doubled orbit's mesh (NTST {}) needs {}, more "
               "than the memory budget of {}\n",
               branch.parameter_name, branch.points[index].parameter, doubled.ntst,
-              FormatBytes(EstimateCycleMemory(n, doubled)), FormatBytes(options.max_memory));
+              FormatBytes(EstimateCycleMemory(n, doubled)),
+              FormatBytes(options.max_memory.bytes()));
           report->failed = true;
           continue;
         }

@@ -143,7 +143,7 @@ SimulationStart ChooseSimulationStart(const Setup& s, const StudyResult& open, i
 }
 
 SimulationResult RunSimulation(const ModelPtr& model, const OperatingPoint& start, double t_end,
-                               double max_memory) {
+                               const MemoryBudget& max_memory) {
   SimulationProblem problem;
   problem.model = std::make_shared<const DrivenModel>(model);
   problem.start = start;
@@ -223,12 +223,13 @@ class ReportCommand : public Command {
     // The report holds everything at once: the equilibrium branches, the
     // orbits and the simulations a third of the budget each, with what the
     // page needs of them.
-    const double budget = MemoryBudget(branch_.max_memory);
+    const MemoryBudget budget = MemoryBudgetFromOption(branch_.max_memory);
     branch_.output_cost = 3 * (1 + kBranchOutputCosts.Of(false, false, true)) - 1;
     cycles_.max_memory = branch_.max_memory;
     cycles_.output_cost = 3 * (1 + kCycleOutputCosts.Of(false, false, true)) - 1;
     if (!no_cycles_) MakeCycleOptions(cycles_, info.state_count(), from, to);
-    const double simulation_memory = budget / (3 * (1 + kSampleOutputCosts.Of(false, false, true)));
+    const MemoryBudget simulation_memory =
+        budget.Share(1.0 / (3 * (1 + kSampleOutputCosts.Of(false, false, true))));
     std::ostream* progress = ProgressStream(branch_.quiet, err);
     const std::string out_path =
         out_path_.empty() ? SafeFileStem(info.name) + "-report.html" : out_path_;

@@ -179,7 +179,7 @@ class SimulateCommand : public Command {
     const EnsembleTable table = ReadEnsemble(ensemble_);
     // Each run's result, its row of the CSV and its JSON: about 2 KB.
     constexpr double kRunBytes = 2e3;
-    if (static_cast<double>(table.rows.size()) * kRunBytes > MemoryBudget(sim_.max_memory))
+    if (!MemoryBudgetFromOption(sim_.max_memory).Fits(table.rows.size() * kRunBytes))
       throw InputError(fmt::format("{}: {} runs would take about {}; {}", ensemble_,
                                    table.rows.size(), FormatBytes(table.rows.size() * kRunBytes),
                                    MemoryBudgetHint(sim_.max_memory)));

@@ -43,8 +43,7 @@ void AddSimulationOptions(CLI::App* cmd, SimulationArgs* a, bool t_required) {
       ->check(IsPositive());
   cmd->add_option("--window", a->window,
                   "length of the tail used to decide the steady state (default: a quarter "
-                  "of the run)")
-      ->check(IsPositive());
+                  "of the run)");
   cmd->add_option("--eq-tol", a->equilibrium_tolerance,
                   "equilibrium: largest range over the window, times max(1, |x|)")
       ->capture_default_str()
@@ -138,15 +137,15 @@ SimulationSetup PrepareSimulation(const CommonArgs& common, const SimulationArgs
   // must fit, and the run keeps the rest of the budget (for its
   // steady-state window and events, which grow as it goes).
   const int n = s.model->info().state_count(), m = s.model->info().input_count();
-  const double budget = MemoryBudget(a.max_memory);
+  const MemoryBudget budget = MemoryBudgetFromOption(a.max_memory);
   const double samples = SimulationSampleBytes(o, n, m);
   const double outputs = samples * a.output_cost;
-  if (samples + outputs > budget)
+  if (!budget.Fits(samples + outputs))
     throw InputError(fmt::format(
         "the {:.0f} samples of the time history would take about {} with the outputs asked "
         "for; {}: a larger --output-step or a shorter run (--t)",
         SimulationSampleCount(o), FormatBytes(samples + outputs), MemoryBudgetHint(a.max_memory)));
-  o.max_memory = budget - outputs;
+  o.max_memory = budget.Less(outputs);
   // The right-hand side with the driven inputs, at the start.
   OperatingPoint at = s.at;
   at.p.conservativeResize(at.p.size() + 1);

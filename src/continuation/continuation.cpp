@@ -77,7 +77,7 @@ bool ContinuationOptions::IsValid(std::string* why) const {
   if (!(newton_tolerance > 0)) return fail("the Newton tolerance must be > 0");
   if (newton_max_iterations < 1) return fail("the Newton iteration limit must be >= 1");
   if (!(locate_tolerance > 0)) return fail("the location tolerance must be positive");
-  if (!(max_memory > 0)) return fail("the memory budget must be positive");
+  if (!max_memory.IsValid()) return fail("the memory budget must be positive");
   return true;
 }
 
@@ -512,11 +512,11 @@ void Continuation::Step() {
   }
   // A step adds a point (and one per event, rarely more than one): stop
   // before the points pass the budget.
-  if (static_cast<double>(branch.points.size() + 2) * s.point_bytes > o.max_memory) {
+  if (!o.max_memory.Fits(static_cast<double>(branch.points.size() + 2) * s.point_bytes)) {
     branch.termination = ContinuationTermination::kMemoryLimit;
     branch.message = fmt::format(
         "stopped at the memory budget of {}: the {} points kept take {} (at {} = {:.10g})",
-        FormatBytes(o.max_memory), branch.points.size(),
+        FormatBytes(o.max_memory.bytes()), branch.points.size(),
         FormatBytes(static_cast<double>(branch.points.size()) * s.point_bytes),
         branch.parameter_name, s.current.y[n]);
     branch.points.back().type = PointType::kEnd;

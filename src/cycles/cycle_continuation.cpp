@@ -68,7 +68,7 @@ bool CycleOptions::IsValid(std::string* why) const {
   if (!(multiplier_tolerance > 0)) return fail("the multiplier tolerance must be positive");
   for (double v : user_values)
     if (!std::isfinite(v)) return fail("the user values (UZ) must be finite");
-  if (!(max_memory > 0)) return fail("the memory budget must be positive");
+  if (!max_memory.IsValid()) return fail("the memory budget must be positive");
   return true;
 }
 
@@ -92,12 +92,12 @@ void CheckCycleOptions(int state_count, const CycleOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw InputError("cycle continuation options: " + why);
   const double needed = EstimateCycleMemory(state_count, options);
-  if (needed > options.max_memory)
+  if (!options.max_memory.Fits(needed))
     throw InputError(fmt::format(
         "the collocation system of NTST {} x NCOL {} x {} states needs about {}, more than "
         "the memory budget of {}: fewer mesh intervals (NTST) or collocation points (NCOL)",
         options.ntst, options.ncol, state_count, FormatBytes(needed),
-        FormatBytes(options.max_memory)));
+        FormatBytes(options.max_memory.bytes())));
   const double values = static_cast<double>(options.ntst) * options.ncol * state_count;
   if (values > kMaxOrbitValues)
     throw InputError(fmt::format(
@@ -705,13 +705,13 @@ void CycleContinuation::Step() {
   }
   // A step adds a point with its orbit (and one per event): stop before the
   // branch passes the budget.
-  if (s.working_bytes + s.stored_bytes + 2 * s.PointBytes(true) > o.max_memory) {
-    s.Finish(
-        CycleTermination::kMemoryLimit,
-        fmt::format("stopped at the memory budget of {}: the working storage takes {} and "
-                    "the {} points kept {} (at {} = {:.10g})",
-                    FormatBytes(o.max_memory), FormatBytes(s.working_bytes), branch.points.size(),
-                    FormatBytes(s.stored_bytes), branch.parameter_name, s.current.y.parameter));
+  if (!o.max_memory.Fits(s.working_bytes + s.stored_bytes + 2 * s.PointBytes(true))) {
+    s.Finish(CycleTermination::kMemoryLimit,
+             fmt::format("stopped at the memory budget of {}: the working storage takes {} and "
+                         "the {} points kept {} (at {} = {:.10g})",
+                         FormatBytes(o.max_memory.bytes()), FormatBytes(s.working_bytes),
+                         branch.points.size(), FormatBytes(s.stored_bytes), branch.parameter_name,
+                         s.current.y.parameter));
     return;
   }
   // Every `adapt_every` steps the new point is put on a mesh that

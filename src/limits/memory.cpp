@@ -6,11 +6,10 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #if defined(__unix__)
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <unistd.h>
 #endif
@@ -27,11 +26,20 @@ double MeminfoValue(const std::string& text, const std::string& key) {
   return std::strtod(text.c_str() + at + key.size(), nullptr) * 1024.0;
 }
 
+// A small file of /proc or /sys (a few KB at most), read with one system
+// call: a fraction of what an ifstream's first use costs (10 against 150
+// us here), and every run that continues or simulates reads three of them.
 std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  std::string text;
+#if defined(__unix__)
+  const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return text;
+  char buffer[16384];
+  const ssize_t n = read(fd, buffer, sizeof buffer);
+  close(fd);
+  if (n > 0) text.assign(buffer, static_cast<size_t>(n));
+#endif
+  return text;
 }
 
 // A cgroup limit file: a number of bytes, or "max" (v2); v1 writes a huge
@@ -47,9 +55,13 @@ double LimitFile(const std::string& path) {
 // its path (v2: "0::/path"; v1: "N:memory:/path"). Inside a container the
 // path may not exist under /sys/fs/cgroup: then the root's file.
 double ControlGroupLimit() {
-  std::istringstream lines(ReadText("/proc/self/cgroup"));
+  const std::string lines = ReadText("/proc/self/cgroup");
   double limit = kUnlimited;
-  for (std::string line; std::getline(lines, line);) {
+  for (size_t begin = 0; begin < lines.size();) {
+    size_t end = lines.find('\n', begin);
+    if (end == std::string::npos) end = lines.size();
+    const std::string line = lines.substr(begin, end - begin);
+    begin = end + 1;
     const size_t first = line.find(':'), second = line.find(':', first + 1);
     if (first == std::string::npos || second == std::string::npos) continue;
     const std::string controllers = line.substr(first + 1, second - first - 1);
@@ -103,6 +115,41 @@ const MachineMemory& QueryMachineMemory() {
 double DefaultMemoryBudget() {
   const MachineMemory& m = QueryMachineMemory();
   return std::floor(std::min(0.5 * m.physical, 0.9 * m.Usable()));
+}
+
+MemoryBudget MemoryBudget::Bytes(double bytes) {
+  MemoryBudget b;
+  // Not positive stays invalid (IsValid), rather than the default.
+  b.total_ = bytes > 0 ? bytes : -1.0;
+  return b;
+}
+
+MemoryBudget MemoryBudget::Share(double fraction) const {
+  MemoryBudget b = *this;
+  b.fraction_ *= fraction;
+  b.spent_ *= fraction;
+  return b;
+}
+
+MemoryBudget MemoryBudget::Less(double bytes) const {
+  MemoryBudget b = *this;
+  b.spent_ += bytes;
+  return b;
+}
+
+bool MemoryBudget::Fits(double bytes) const {
+  const double needed = bytes + spent_;
+  // The default is at least kAlwaysAvailable on any machine bifctl runs on.
+  if (is_default() && needed <= kAlwaysAvailable * fraction_) return true;
+  return needed <= (is_default() ? DefaultMemoryBudget() : total_) * fraction_;
+}
+
+double MemoryBudget::bytes() const {
+  return (is_default() ? DefaultMemoryBudget() : total_) * fraction_ - spent_;
+}
+
+bool MemoryBudget::IsValid() const {
+  return total_ >= 0 && fraction_ > 0 && std::isfinite(total_) && std::isfinite(fraction_);
 }
 
 std::string FormatBytes(double bytes) {

@@ -165,14 +165,14 @@ BasinResult ComputeBasin(const SimulationProblem& base, const SimulationOptions&
   const double per_point = sizeof(BasinPoint) + sizeof(Outcome) + sizeof(SimulationStats) +
                            6 * HeapBlockBytes(16 * n) + HeapBlockBytes(120);
   const double kept = static_cast<double>(count) * per_point;
-  if (kept > options.max_memory)
+  if (!options.max_memory.Fits(kept))
     throw InputError(fmt::format(
         "the basin's {} initial conditions keep about {}, more than the memory budget of {}: "
         "fewer points",
-        count, FormatBytes(kept), FormatBytes(options.max_memory)));
-  run_options.max_memory = std::max(1.0, options.max_memory - kept) /
-                           static_cast<double>(std::max<int64_t>(
-                               1, std::min<int64_t>(ThreadCount(basin.threads), count)));
+        count, FormatBytes(kept), FormatBytes(options.max_memory.bytes())));
+  run_options.max_memory = options.max_memory.Less(kept).Share(
+      1.0 / static_cast<double>(
+                std::max<int64_t>(1, std::min<int64_t>(ThreadCount(basin.threads), count))));
   std::vector<Outcome> outcomes(count);
   std::vector<SimulationStats> stats(count);
   ParallelFor(

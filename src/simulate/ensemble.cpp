@@ -71,8 +71,9 @@ std::vector<SimulationResult> SimulateEnsemble(const std::vector<SimulationProbl
   const int64_t count = static_cast<int64_t>(problems.size());
   // The runs at the same time share the memory budget.
   SimulationOptions run_options = options;
-  run_options.max_memory /=
-      static_cast<double>(std::max<int64_t>(1, std::min<int64_t>(ThreadCount(threads), count)));
+  run_options.max_memory =
+      options.max_memory.Share(1.0 / static_cast<double>(std::max<int64_t>(
+                                         1, std::min<int64_t>(ThreadCount(threads), count))));
   ParallelFor(
       count, threads, [&](int64_t i) { results[i] = Simulate(problems[i], run_options); },
       progress);

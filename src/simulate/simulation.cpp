@@ -428,7 +428,7 @@ bool SimulationOptions::IsValid(std::string* why) const {
     return fail("the output step must be a positive number (or 0 for 1000 intervals)");
   if (record_samples && output_step > 0 && (t_end - t0) / output_step > 5e7)
     return fail("the output step gives more than 50 million samples");
-  if (!(max_memory > 0)) return fail("the memory budget must be positive");
+  if (!max_memory.IsValid()) return fail("the memory budget must be positive");
   if (!(event_tolerance > 0) || !std::isfinite(event_tolerance))
     return fail("the event tolerance must be positive");
   if (!integrator.IsValid(why)) return false;
@@ -483,12 +483,12 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
       problem.start.u.size() != m)
     throw InputError("the starting point does not match the model's sizes");
   const double sample_bytes = SimulationSampleBytes(options, n, m);
-  if (sample_bytes > options.max_memory)
+  if (!options.max_memory.Fits(sample_bytes))
     throw InputError(fmt::format(
         "the {:.0f} samples of the time history ({} states and {} inputs each) would take {}, "
         "more than the memory budget of {}: a larger output step or a shorter run",
         SimulationSampleCount(options), n, m, FormatBytes(sample_bytes),
-        FormatBytes(options.max_memory)));
+        FormatBytes(options.max_memory.bytes())));
 
   RightHandSide rhs(model, problem.start);
   std::unique_ptr<Stepper> stepper = MakeStepper(&rhs, options.integrator, model.time_dependent());
@@ -660,7 +660,7 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
             16.0 *
             static_cast<double>(result.times.size() + sample_states.size() + sample_inputs.size());
         const double events = 2.0 * static_cast<double>(result.events.size()) * event_bytes;
-        if (window.StoredBytes() + samples + events > options.max_memory) {
+        if (!options.max_memory.Fits(window.StoredBytes() + samples + events)) {
           // Where the run stops is a sample, as at any early end (t and x
           // are still those of the previous step).
           if (total_samples > 0 && (result.times.empty() || result.times.back() != t))
@@ -671,7 +671,7 @@ SimulationResult Simulate(const SimulationProblem& problem, const SimulationOpti
                      "({} steps since t = {:.6g}) takes {}, the {} samples {} and the {} events "
                      "{} (with room for their buffers to double); a shorter window or run, or a "
                      "larger output step",
-                     t, FormatBytes(options.max_memory), window.size(),
+                     t, FormatBytes(options.max_memory.bytes()), window.size(),
                      window.size() > 0 ? window.time(0) : t, FormatBytes(window.StoredBytes()),
                      result.times.size(), FormatBytes(samples), result.events.size(),
                      FormatBytes(events)));

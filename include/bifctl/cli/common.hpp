@@ -36,7 +36,7 @@ struct BranchArgs {
   int max_steps = 2000;
   double max_norm = 1e6;
   // --max-memory: the most memory the results may take (empty: the
-  // default, MemoryBudget("")).
+  // machine's default, MemoryBudgetFromOption).
   std::string max_memory;
   // The memory the command's outputs need per byte of the branches
   // (OutputCosts::Of), set by the command: the branches get the rest.
@@ -58,19 +58,21 @@ CLI::Validator IsFinite();
 CLI::Validator IsPositive();
 CLI::Validator IsNonNegative();
 CLI::Validator IsCount(long long lo, long long hi);
+// A whole number from 0 to 2^64 - 1 (CLI11 takes "-1" for 2^64 - 1).
+CLI::Validator IsUnsigned64();
 
 // --max-memory SIZE on `cmd`, into *text.
 void AddMemoryOption(CLI::App* cmd, std::string* text);
-// The memory budget --max-memory gives, in bytes: its value ("2G",
-// "500M", ...) or DefaultMemoryBudget() when empty. InputError when the
-// text is malformed or asks for more than the machine has.
-double MemoryBudget(const std::string& text);
+// The memory budget --max-memory gives: its value ("2G", "500M", ...), or
+// the machine's default (DefaultMemoryBudget) when empty. InputError when
+// the text is malformed or asks for more than the machine has.
+MemoryBudget MemoryBudgetFromOption(const std::string& text);
 
 // The memory a command's outputs need beside its results, per byte of
 // the results: what it builds whatever it writes (the JSON tree and CSV
 // text of a branch are built for every run of continue and hopf), and what
 // --json (the tree's text), --csv and --report add. The results themselves
-// may then take budget / (1 + cost).
+// may then take budget.Share(1 / (1 + cost)).
 struct OutputCosts {
   double always = 0.0, json = 0.0, csv = 0.0, report = 0.0;
   double Of(bool with_json, bool with_csv, bool with_report) const {

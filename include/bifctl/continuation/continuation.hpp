@@ -46,10 +46,9 @@ struct ContinuationOptions {
   bool detect_bifurcations = true;
   // Bifurcation points are located to this accuracy in the parameter.
   double locate_tolerance = 1e-10;
-  // The most memory the branch's points may take, in bytes
-  // (BranchPointBytes each): the branch stops there (kMemoryLimit) and keeps
-  // the points it has.
-  double max_memory = DefaultMemoryBudget();
+  // The most memory the branch's points may take (BranchPointBytes each):
+  // the branch stops there (kMemoryLimit) and keeps the points it has.
+  MemoryBudget max_memory;
   bool IsValid(std::string* why) const;
 };
 

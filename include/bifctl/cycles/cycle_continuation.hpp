@@ -70,7 +70,7 @@ struct CycleOptions {
   // InputError when it does not fit) and the points kept (CyclePointBytes
   // each, counted as they come: the branch stops there, kMemoryLimit, with
   // the points it has).
-  double max_memory = DefaultMemoryBudget();
+  MemoryBudget max_memory;
   bool IsValid(std::string* why) const;
 };
 

@@ -32,6 +32,37 @@ const MachineMemory& QueryMachineMemory();
 // 90% of what is usable (Usable()).
 double DefaultMemoryBudget();
 
+// Requests up to this size fit on any machine bifctl runs on: a budget that
+// is the machine's default reads the machine's figures (a few system
+// calls, about 0.1 ms) only for larger ones, so that ordinary runs never do.
+inline constexpr double kAlwaysAvailable = 64e6;
+
+// The memory a result may take: a number of bytes, or the machine's
+// default (DefaultMemoryBudget), either of them shared (Share) or with some
+// of it spent already (Less).
+class MemoryBudget {
+ public:
+  MemoryBudget() = default;  // the machine's default
+  static MemoryBudget Bytes(double bytes);
+  // `fraction` of what is left of this budget.
+  MemoryBudget Share(double fraction) const;
+  // This budget with `bytes` of it spent.
+  MemoryBudget Less(double bytes) const;
+  // Whether `bytes` more fit.
+  bool Fits(double bytes) const;
+  // What is left, in bytes (for the default: read from the machine).
+  double bytes() const;
+  bool is_default() const { return total_ == 0.0; }
+  // Positive bytes and a positive share.
+  bool IsValid() const;
+
+ private:
+  // What is left: total_ fraction_ - spent_ (total_ 0: DefaultMemoryBudget()).
+  double total_ = 0.0;
+  double fraction_ = 1.0;
+  double spent_ = 0.0;
+};
+
 // In words: "900 bytes", "12.3 KB", "320 MB", "1.5 GB" (decimal units).
 std::string FormatBytes(double bytes);
 

@@ -43,7 +43,7 @@ struct SimulationOptions {
   // SimulationSampleBytes) and what grows as the run goes, the steady-state
   // window and the events (the run stops at the budget, kMemoryLimit, with
   // what it has).
-  double max_memory = DefaultMemoryBudget();
+  MemoryBudget max_memory;
   bool IsValid(std::string* why) const;
 };
 
