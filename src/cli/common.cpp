@@ -61,9 +61,6 @@ CLI::Validator NumberCheck(const std::string& name, const std::string& wanted,
 
 }  // namespace
 
-CLI::Validator IsFinite() {
-  return NumberCheck("FINITE", "a finite number", [](double) { return true; });
-}
 CLI::Validator IsPositive() {
   return NumberCheck("POSITIVE", "a positive number", [](double v) { return v > 0; });
 }

@@ -52,9 +52,7 @@ struct BranchArgs {
 void AddBranchOptions(CLI::App* cmd, BranchArgs* args, bool to_required);
 
 // CLI11 checks for numeric options, whose messages say what is wanted: a
-// finite number, a positive one, one >= 0 (all finite), an integer in
-// [lo, hi].
-CLI::Validator IsFinite();
+// positive number, one >= 0 (both finite), an integer in [lo, hi].
 CLI::Validator IsPositive();
 CLI::Validator IsNonNegative();
 CLI::Validator IsCount(long long lo, long long hi);
