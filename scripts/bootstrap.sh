@@ -90,6 +90,17 @@ case "$mode" in
         echo "clang/libFuzzer unavailable: the fuzz targets will be skipped"
     fi
     (cd "$build_dir" && ctest --output-on-failure -j"$(nproc)")
+    # The suite again under AddressSanitizer and UndefinedBehaviorSanitizer
+    # (CMake option BIFCTL_SANITIZE), in a build of its own without the
+    # benchmarks: any finding fails its test. Leaks are findings too.
+    sanitize_dir="${build_dir}-sanitize"
+    cmake -S . -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=Release -DBIFCTL_SANITIZE=ON \
+      -DBIFCTL_BUILD_BENCHMARKS=OFF >/dev/null
+    cmake --build "$sanitize_dir" -j"$(nproc)"
+    (cd "$sanitize_dir" &&
+      ASAN_OPTIONS=detect_leaks=1 \
+      UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --output-on-failure -j"$(nproc)")
     # The three fuzz targets, 30 s each on their seed corpora (about 5
     # minutes with their build on 2 cores).
     bash fuzz/run.sh "$build_dir/fuzz" 30

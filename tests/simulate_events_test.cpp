@@ -33,7 +33,7 @@ SimulationOptions Accurate(double t_end) {
   o.integrator.relative_tolerance = 1e-12;
   o.integrator.absolute_tolerance = 1e-14;
   o.event_tolerance = 1e-12;
-  o.output_step = -1;
+  o.record_samples = false;
   o.classify = false;
   return o;
 }
@@ -65,6 +65,7 @@ TEST(Events, LimitStopsTheRunAtTheCrossing) {
   // |x| = |cos t| falls below 0.5 (a parameter) at t = pi / 3.
   SimulationOptions o = Accurate(10);
   o.output_step = 0.25;
+  o.record_samples = true;
   const SimulationResult r =
       Simulate(ProblemFromText(kOscillator, {}, {"abs(x) < level, stop, name=limit"}), o);
   EXPECT_EQ(r.termination, SimulationTermination::kStoppedByEvent);

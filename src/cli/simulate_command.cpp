@@ -3,6 +3,7 @@
 // steady-state verdict.
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <fstream>
 #include <ostream>
 #include <sstream>
@@ -15,6 +16,9 @@
 #include "bifctl/io/report.hpp"
 #include "bifctl/io/report_data.hpp"
 #include "bifctl/io/simulation_output.hpp"
+#include "bifctl/limits/memory.hpp"
+#include "bifctl/limits/paths.hpp"
+#include "bifctl/limits/utf8.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_file.hpp"
 #include "bifctl/model/input_files.hpp"
@@ -52,6 +56,9 @@ EnsembleTable ReadEnsemble(const std::string& path) {
   };
   while (std::getline(in, line)) {
     ++number;
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError({path, number, static_cast<int>(*at) + 1}, "not valid UTF-8 text",
+                       EscapeInvalidUtf8(line));
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     if (table.columns.empty()) {
       table.columns = split(line);
@@ -86,7 +93,8 @@ class SimulateCommand : public Command {
       csv->description("write the time history (or the ensemble's runs) as CSV");
     AddSimulationOptions(cmd, &sim_, true);
     cmd->add_option("--output-step", sim_.output_step,
-                    "sample interval of the time history (default: 1000 samples)");
+                    "sample interval of the time history (default: 1000 samples)")
+        ->check(IsPositive());
     AddOutputOption(cmd, "--events-csv", &events_csv_, "write the events as CSV");
     cmd->add_flag("--until-settled", until_settled_,
                   "stop as soon as the run is at an equilibrium or on a periodic orbit");
@@ -98,6 +106,9 @@ class SimulateCommand : public Command {
   }
 
   int Run(std::ostream& standard_output, std::ostream& err) override {
+    if (ensemble_.empty())
+      sim_.output_cost = kSampleOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
+                                               !report_path_.empty());
     SimulationSetup setup = PrepareSimulation(args_, sim_);
     setup.options.stop_when_settled = until_settled_;
     const ModelInfo& info = setup.model->base().info();
@@ -122,8 +133,11 @@ class SimulateCommand : public Command {
     }
     out << fmt::format(": {} steps ({} rejected), {} evaluations\n", r.stats.accepted_steps,
                        r.stats.rejected_steps, r.stats.rhs_evaluations);
-    if (r.failed()) {
-      // The run did not finish: nothing is written, the outputs stay as they were.
+    // At the memory budget the time history so far is written like a
+    // complete one; the exit code says that the run stopped early. Any other
+    // failure: nothing is written, the outputs stay as they were.
+    const bool memory_limit = r.termination == SimulationTermination::kMemoryLimit;
+    if (r.failed() && !memory_limit) {
       err << "error: " << r.message << "\n";
       return 1;
     }
@@ -161,6 +175,11 @@ class SimulateCommand : public Command {
     if (!events_csv_.empty()) outputs.Stage(events_csv_, EventsToCsv(info, r));
     outputs.Commit();
     out << report_line;
+    if (memory_limit) {
+      err << "error: the run stopped early: " << r.message << "; "
+          << MemoryBudgetHint(sim_.max_memory) << "\n";
+      return 1;
+    }
     return 0;
   }
 
@@ -169,6 +188,12 @@ class SimulateCommand : public Command {
                   std::ostream& err) {
     const ModelInfo& info = setup.model->base().info();
     const EnsembleTable table = ReadEnsemble(ensemble_);
+    // Each run's result, its row of the CSV and its JSON: about 2 KB.
+    constexpr double kRunBytes = 2e3;
+    if (!MemoryBudgetFromOption(sim_.max_memory).Fits(table.rows.size() * kRunBytes))
+      throw InputError(fmt::format("{}: {} runs would take about {}; {}", ensemble_,
+                                   table.rows.size(), FormatBytes(table.rows.size() * kRunBytes),
+                                   MemoryBudgetHint(sim_.max_memory)));
     struct Target {
       char kind;
       int index;
@@ -200,7 +225,7 @@ class SimulateCommand : public Command {
       }
     }
     SimulationOptions options = setup.options;
-    options.output_step = -1;
+    options.record_samples = false;
     ProgressBar bar(err, "simulate", static_cast<int64_t>(problems.size()), ShowProgress(sim_));
     const auto results =
         SimulateEnsemble(problems, options, sim_.threads, [&](int64_t done) { bar.Update(done); });

@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "bifctl/limits/paths.hpp"
+#include "bifctl/limits/utf8.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_file.hpp"
 #include "bifctl/model/input_files.hpp"
@@ -92,9 +94,17 @@ TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column)
   std::istringstream in(ReadInputFile(path, "time series file"));
   std::string line;
   int line_number = 0;
-  std::vector<std::string> header;
-  while (header.empty() && std::getline(in, line)) {
+  // Every line is UTF-8 (the header's names reach the outputs).
+  auto next_line = [&] {
+    if (!std::getline(in, line)) return false;
     ++line_number;
+    if (const auto at = FindInvalidUtf8(line))
+      throw InputError({path, line_number, static_cast<int>(*at) + 1}, "not valid UTF-8 text",
+                       EscapeInvalidUtf8(line));
+    return true;
+  };
+  std::vector<std::string> header;
+  while (header.empty() && next_line()) {
     if (!Trim(line).empty()) header = Split(line, ',');
   }
   if (header.size() < 2)
@@ -116,8 +126,7 @@ TimeSeries ReadTimeSeriesCsv(const std::string& path, const std::string& column)
   }
   TimeSeries series;
   series.source = fmt::format("{} (column '{}')", path, header[value_column]);
-  while (std::getline(in, line)) {
-    ++line_number;
+  while (next_line()) {
     if (Trim(line).empty()) continue;
     const auto cells = Split(line, ',');
     if (cells.size() != header.size())
