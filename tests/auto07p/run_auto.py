@@ -94,6 +94,35 @@ def fail(message, log=None):
     sys.exit(1)
 
 
+def compile_equations(work, equations, log):
+    """Compiles the equations file `equations` (in the directory `work`)
+    against AUTO-07p's library objects, as AUTO's own `@r` does; returns the
+    path of the executable. The compiler's output goes to `log`."""
+    directory = auto_dir()
+    variables = make_variables(directory)
+    objects = sorted(glob.glob(os.path.join(directory, "lib", "*.o")))
+    executable = os.path.join(work, os.path.splitext(equations)[0] + ".exe")
+    command = (variables["FC"].split() + variables["FFLAGS"].split() +
+               [equations, "-o", executable] + objects)
+    with open(log, "a") as out:
+        if subprocess.call(command, cwd=work, stdout=out,
+                           stderr=subprocess.STDOUT, timeout=120) != 0:
+            fail("compiling %s failed" % equations, log)
+    return executable
+
+
+def run_executable(work, executable, log):
+    """Runs AUTO (the compiled executable) in `work` on the constants in
+    its fort.2 (and the restart file fort.3, if any); AUTO writes fort.7,
+    fort.8 and fort.9 there. Its terminal output goes to `log`."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    with open(log, "a") as out:
+        if subprocess.call([executable], cwd=work, stdout=out,
+                           stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                           env=env, timeout=120) != 0:
+            fail("AUTO-07p failed (%s)" % os.path.basename(executable), log)
+
+
 def read_constants(model):
     path = os.path.join(HERE, "c." + model)
     if not os.path.exists(path):
@@ -118,9 +147,14 @@ def parse_float(text):
     return float(text)
 
 
-def read_b_file(path, ndim):
-    """Names (parameter, states) and rows of the b. file."""
-    names = None
+def read_b_table(path):
+    """The columns and rows of a b. file (fort.7).
+
+    The header line `0 PT TY LAB NAME ...` names the columns after LAB:
+    PAR(ICP(1)), L2-NORM, the states, then the other parameters of ICP.
+    Each row: BR, PT (negative where stable), TY (the type code), LAB, and
+    the values of the columns."""
+    columns = None
     rows = []
     with open(path) as f:
         for line in f:
@@ -129,18 +163,25 @@ def read_b_file(path, ndim):
                 continue
             if fields[0] == "0":
                 if len(fields) > 4 and fields[1] == "PT" and fields[2] == "TY":
-                    # 0 PT TY LAB PAR L2-NORM U1 .. UN
-                    names = [fields[4]] + fields[6:6 + ndim]
+                    columns = fields[4:]
                 continue
             pt = int(fields[1])
-            ty = int(fields[2])
-            lab = int(fields[3])
-            values = [parse_float(v) for v in fields[4:]]
-            rows.append({"pt": abs(pt), "stable": pt < 0, "type": ty,
-                         "label": lab, "par": values[0],
-                         "u": values[2:2 + ndim]})
-    if names is None:
+            rows.append({"pt": abs(pt), "stable": pt < 0,
+                         "type": int(fields[2]), "label": int(fields[3]),
+                         "values": [parse_float(v) for v in fields[4:]]})
+    if columns is None:
         fail("no column header in %s" % path)
+    return columns, rows
+
+
+def read_b_file(path, ndim):
+    """Names (parameter, states) and rows of a one-parameter b. file."""
+    columns, table = read_b_table(path)
+    # PAR L2-NORM U1 .. UN
+    names = [columns[0]] + columns[2:2 + ndim]
+    rows = [{"pt": r["pt"], "stable": r["stable"], "type": r["type"],
+             "label": r["label"], "par": r["values"][0],
+             "u": r["values"][2:2 + ndim]} for r in table]
     return names, rows
 
 
@@ -194,21 +235,9 @@ def run(model, uzr, stop, jac, keep):
         with open(os.path.join(work, "fort.2"), "w") as f:
             # Later keys override earlier ones in AUTO's constants files.
             f.write(constants.rstrip("\n") + "\n" + "\n".join(extra) + "\n")
-        variables = make_variables(directory)
-        objects = sorted(glob.glob(os.path.join(directory, "lib", "*.o")))
         log = os.path.join(work, "auto.log")
-        env = dict(os.environ, OMP_NUM_THREADS="1")
-        with open(log, "w") as out:
-            compile_command = (variables["FC"].split() +
-                               variables["FFLAGS"].split() +
-                               [model + ".f90", "-o", model + ".exe"] + objects)
-            if subprocess.call(compile_command, cwd=work, stdout=out,
-                               stderr=subprocess.STDOUT, timeout=120) != 0:
-                fail("compiling %s.f90 failed" % model, log)
-            if subprocess.call(["./" + model + ".exe"], cwd=work, stdout=out,
-                               stderr=subprocess.STDOUT, env=env,
-                               timeout=120) != 0:
-                fail("AUTO-07p failed on %s" % model, log)
+        executable = compile_equations(work, model + ".f90", log)
+        run_executable(work, executable, log)
         b_file = os.path.join(work, "fort.7")
         s_file = os.path.join(work, "fort.8")
         if not os.path.exists(b_file) or not os.path.exists(s_file):
