@@ -868,6 +868,91 @@ TEST_P(Auto07pTwoParameterTest, CurveCommandEndToEnd) {
   ExpectGhAtZeroOfExactL1(asked, curves[2], c.gh_count);
 }
 
+// The second Lyapunov coefficient at the GH point of ab in (p1, p2) against
+// AUTO's periodic orbits. Near GH the orbits of the subcritical Hopf point
+// turn back at a fold of cycles: with rho' = rho (alpha' (mu - mu_H) +
+// omega l1 rho^2 + omega l2 rho^4) (bifctl's l1 and l2, both divided by
+// omega), it lies at mu_LPC - mu_H = omega l1^2 / (4 l2 alpha') to leading
+// order, with a relative error of order l1. AUTO (run_auto_cycles.py ab)
+// finds the fold of cycles at three values of p2 above bifctl's GH point;
+// the ratio of its distance from the Hopf point to the prediction from
+// bifctl's l1, omega, alpha' there and l2 at the GH point tends to 1
+// linearly (0.9853, 0.9927, 0.9963 measured), and its extrapolation to the
+// GH point (Richardson, from the last two) is 1 to 5e-5: bifctl's l2 is
+// AUTO's to about that accuracy.
+class Auto07pSecondLyapunovTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const CommandResult check = RunCommand(Driver() + " --check 2>&1");
+    if (check.exit_code != 0) {
+      GTEST_SKIP() << "AUTO-07p fold-of-cycles cross-check skipped: "
+                   << (check.exit_code == kAutoUnavailable ? check.output
+                                                           : "the driver failed: " + check.output);
+    }
+  }
+};
+
+TEST_F(Auto07pSecondLyapunovTest, AbFoldOfCyclesNearTheGeneralisedHopfPoint) {
+  const CaseSetup s = MakeSetup(CaseP1P2());
+  const LibraryRun bifctl = RunLibrary(s);
+  const CurveData* hopf = Find(bifctl.curves, "HB1");
+  ASSERT_NE(hopf, nullptr);
+  const Special* gh = nullptr;
+  for (const Special& p : hopf->codim2)
+    if (p.type == "GH") gh = &p;
+  ASSERT_NE(gh, nullptr);
+  const double l2 = gh->coefficients.at("l2");
+  std::string driver = Driver();
+  driver.replace(driver.find("run_auto_twoparam.py"), 20, "run_auto_cycles.py");
+  std::vector<double> ratios;
+  for (double delta : {0.02, 0.01, 0.005}) {
+    const double p2 = gh->second + delta;
+    OperatingPoint start = s.base;
+    start.p[s.pair.first] = 0.0;
+    start.p[s.pair.second] = p2;
+    ContinuationOptions options;
+    options.parameter_min = 0.0;
+    options.parameter_max = 0.25;
+    const Branch sweep = Continue(s.model, start, s.pair.first, options);
+    int index = -1;
+    for (int i : sweep.special)
+      if (index < 0 && sweep.points[i].type == PointType::kHopf) index = i;
+    ASSERT_GE(index, 0) << "no Hopf point at p2 = " << p2;
+    const HopfNormalForm h = ComputeHopfNormalForm(*s.model, sweep.At(index), s.pair.first);
+    const double predicted = h.omega * h.l1 * h.l1 / (4 * l2 * h.transversality);
+
+    std::ostringstream command;
+    command.precision(17);
+    // EPSS = 1e-11 (the driver's default is 1e-8): the fold of cycles lies
+    // 1.7e-7 from the Hopf point at the last p2, so both must be located
+    // far more tightly than that.
+    command << driver << " ab --set \"PAR = {2: " << p2 << "}\" --set \"EPSS = 1e-11\" 2>&1";
+    const CommandResult r = RunCommand(command.str());
+    ASSERT_EQ(r.exit_code, 0) << command.str() << "\n" << r.output;
+    std::optional<double> hb, lpc;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream in(line);
+      std::string kind, type;
+      int run = 0;
+      double parameter = 0;
+      if (!(in >> kind >> run >> type >> parameter) || kind != "special") continue;
+      if (run == 1 && type == "HB" && !hb) hb = parameter;
+      if (run == 2 && type == "LP" && !lpc) lpc = parameter;
+    }
+    ASSERT_TRUE(hb && lpc) << r.output;
+    EXPECT_LE(RelDiff(*hb, h.point.p[s.pair.first]), 1e-9);
+    const double ratio = (*lpc - *hb) / predicted;
+    std::printf("  p2 = GH + %.3g: l1 = %.6g, LPC - HB: AUTO %.6g, predicted %.6g, ratio %.6f\n",
+                delta, h.l1, *lpc - *hb, predicted, ratio);
+    EXPECT_LE(std::abs(ratio - 1), delta) << "p2 = " << p2;
+    ratios.push_back(ratio);
+  }
+  const double extrapolated = 2 * ratios[2] - ratios[1];
+  std::printf("  extrapolated to the GH point: %.6f (l2 = %.8g)\n", extrapolated, l2);
+  EXPECT_NEAR(extrapolated, 1.0, 5e-4);
+}
+
 INSTANTIATE_TEST_SUITE_P(Ab, Auto07pTwoParameterTest, ::testing::Values(CaseP1P2(), CaseP1P3()),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            return "P1" + std::string(info.param.second == "p2" ? "P2" : "P3");

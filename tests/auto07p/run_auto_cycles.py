@@ -16,8 +16,8 @@ three runs chained by restart files:
   3. with --pd-switch, IPS = 2, ISW = -1 from the first period doubling of
      run 2 (the doubled branch, with twice the NTST).
 --set adds AUTO constants to every run (after the defaults below, so they
-override them). MODEL is hp115 (the equations of run_auto.py's hp115.f90), hopf_quintic or
-rossler; the constants of each run are in MODELS below.
+override them). MODEL is hp115 (the equations of run_auto.py's hp115.f90), hopf_quintic,
+rossler or ab; the constants of each run are in MODELS below.
 
 Output, one record a line, fields separated by spaces:
   # ...                               comments
@@ -72,6 +72,18 @@ MODELS = {
                       "UZSTOP = {1: -0.2}",
         "cycles": "ICP = [1, 11], DS = 0.01, DSMAX = 0.1, NMX = 500, "
                   "UZSTOP = {1: 0.6}, RL0 = -0.6",
+    },
+    # ab (run_auto.py's) near its generalised Hopf point in (p1, p2), p2 set
+    # with --set "PAR = {2: VALUE}": the subcritical orbits of its first
+    # Hopf point turn back at a fold of cycles (LP) a few 1e-6 below it in
+    # p1, which tests the second Lyapunov coefficient
+    # (tests/auto07p_twoparam_test.cpp).
+    "ab": {
+        "equations": "ab.f90", "ndim": 2, "ntst": 50,
+        "equilibria": "ICP = [1], DS = 0.01, DSMAX = 0.05, NMX = 200, "
+                      "UZSTOP = {1: 0.25}",
+        "cycles": "ICP = [1, 11], DS = 0.0001, DSMAX = 0.005, NMX = 100, "
+                  "UZSTOP = {1: 0.19}",
     },
     "rossler": {
         "equations": "rossler.f90", "ndim": 3, "ntst": 50,
