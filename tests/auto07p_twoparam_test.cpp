@@ -1,33 +1,36 @@
 // Independent cross-check of the two-parameter continuation (twoparam/)
-// against AUTO-07p: the fold and Hopf curves of AUTO's demo ab
-// (models/ab.toml; tests/auto07p/ab.f90 for AUTO) in (p1, p2) at p3 = 2 and
-// in (p1, p3) at p2 = 14, started from the folds LP1, LP2 and the Hopf point
-// HB1 of the sweep in p1, computed by the library (ContinueFoldCurve,
+// against AUTO-07p, on AUTO's demo ab (models/ab.toml; tests/auto07p/ab.f90
+// for AUTO) in (p1, p2) at p3 = 2 and in (p1, p3) at p2 = 14, and on
+// Lorenz-84 (models/lorenz84.toml, lorenz84.f90) in (F, G): the fold curves
+// from the folds LP1, LP2 and the Hopf curve from the Hopf point HB1 of the
+// sweep in the first parameter, computed by the library (ContinueFoldCurve,
 // ContinueHopfCurve) and by `bifctl curve --json`. AUTO is run by
 // tests/auto07p/run_auto_twoparam.py (AUTO's own fold and Hopf curve
 // continuation, ISW = 2, both ways from each point).
 //
 // Checked, for every curve:
 //  * every point AUTO prints lies on bifctl's curve: bifctl's defining
-//    system, solved with AUTO's value of the parameter that moves faster
-//    there, gives AUTO's other parameter, states and omega;
+//    system, solved at AUTO's value of one component, gives AUTO's other
+//    components and omega;
 //  * bifctl's points lie on AUTO's curve: AUTO, asked (UZR) for points at
 //    the parameter values of some of bifctl's, gives bifctl's other
 //    parameter, states and omega;
-//  * the same codimension-two points with the same types: BT and CP in both
-//    parameters to 1e-8; GH to 5e-5 against AUTO's label (AUTO's GH test
-//    function is the first Lyapunov coefficient by finite differences, off
-//    by about 1e-5) and to 1e-8 against the zero of the exact coefficient
-//    (ab.f90's PVLS, from derivatives written out by hand) that AUTO
-//    locates on its own curve;
-//  * the first Lyapunov coefficient at every Hopf point of AUTO's curves,
-//    against the exact one (1e-8) and AUTO's finite-difference one;
-//  * BT and CP against their closed forms, for both tools;
+//  * the same codimension-two points with the same types: BT, CP and ZH in
+//    both parameters to 1e-8; GH to 5e-5 against AUTO's label (AUTO's GH
+//    test function is the first Lyapunov coefficient by finite
+//    differences, off by about 1e-5) and to 1e-8 against the zero of the
+//    exact coefficient (ab.f90's PVLS, from derivatives written out by
+//    hand) that AUTO locates on its own curve; AUTO's GH label next to its
+//    ZH on Lorenz-84's Hopf curve, where l1 changes sign through a pole, is
+//    no GH point and bifctl reports none;
+//  * l1 at the Hopf points of AUTO's curves, against the exact one (1e-8)
+//    and AUTO's finite-difference one;
+//  * BT, CP and ZH against their closed forms, for both tools;
 //  * the ends of the curves on the box.
 // AUTO-07p 0.9.x computes no normal-form coefficients at BT, CP or GH (no
-// a, b, c, l2), so those are not compared here (the closed-form tests in
-// twoparam_two_parameter_test.cpp check them). The tests skip with a
-// message when AUTO-07p (or gfortran, or python3) is missing.
+// a, b, c, l2); l2 is checked against the fold of cycles AUTO finds near
+// ab's GH point (the last test). The tests skip with a message when
+// AUTO-07p (or gfortran, or python3) is missing.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +71,7 @@ constexpr int kAutoUnavailable = 77;
 constexpr double kCurveTol = 1e-8;
 constexpr double kBtTol = 1e-8;    // BT, both parameters, relative
 constexpr double kCuspTol = 1e-8;  // CP, both parameters, relative
+constexpr double kZhTol = 1e-8;    // ZH, both parameters, relative
 // AUTO's GH (finite-difference l1, noise and bias of about 1e-5): relative.
 constexpr double kAutoGhTol = 5e-5;
 constexpr double kGhTol = 1e-8;  // GH against the zero of the exact l1 on AUTO's curve
@@ -123,25 +127,37 @@ double OmegaDiff(double a, double b) { return std::abs(a - b) / (1.0 + std::abs(
 
 // ------------------------------------------------------------------ the cases
 
-// AUTO's demo ab, u1' = -u1 + p1 (1 - u1) e^u2, u2' = -u2 + p1 p2 (1 - u1)
-// e^u2 - p3 u2, in p1 and `second`, the third parameter at its default.
+// A model (its AUTO equations tests/auto07p/AUTO_MODEL.f90 and c.AUTO_MODEL,
+// the same model for bifctl in MODEL_FILE), two of its parameters and their
+// box; the sweep is in the first at the other parameters' defaults.
 struct Case {
-  std::string second;  // "p2" or "p3"
+  std::string name;  // of the test
+  std::string auto_model, model_file;
+  std::string first, second;
+  std::vector<std::string> states;
   double first_min, first_max, second_min, second_max;
-  // Closed forms: the BT points and the cusp (u1, the other parameter).
-  std::vector<std::pair<double, double>> bogdanov_takens;
-  std::pair<double, double> cusp;
-  int gh_count;  // generalised Hopf points on the Hopf curve
+  // The AUTO model's PVLS puts the exact l1 in PAR(4).
+  bool exact_l1 = false;
+  int gh_count = 0;  // generalised Hopf points on the Hopf curve
+  // GH labels AUTO puts next to its ZH label on the Hopf curve, where its
+  // GH test function (l1) changes sign through its pole (no GH point).
+  int auto_gh_at_zh = 0;
+  // Closed forms: the points (first, second, state) of a type.
+  std::map<std::string, std::vector<std::pair<Eigen::Vector2d, Eigen::VectorXd>>> exact;
 };
 
-// On the branch u1 = (1 + p3) u2 / p2 and p1 = u1 e^-u2 / (1 - u1); folds
-// where p2 u1 (1 - u1) = 1 + p3, the trace vanishes where p2 u1 = 2 + p3 +
-// u1 / (1 - u1). Both at once (BT): in (p1, p2) at p3 = 2, u1 = 1/3 and
-// p2 = 27/2; in (p1, p3) at p2 = 14, 14 u1^3 - 14 u1^2 + 1 = 0, two roots
-// in (0, 1). The cusp: u1 = 1/2 (p2 = 4 (1 + p3)).
-double P1OnBranch(double u1, double p2, double p3) {
+// AUTO's demo ab, u1' = -u1 + p1 (1 - u1) e^u2, u2' = -u2 + p1 p2 (1 - u1)
+// e^u2 - p3 u2. On its branch of equilibria u1 = (1 + p3) u2 / p2 and p1 =
+// u1 e^-u2 / (1 - u1); folds where p2 u1 (1 - u1) = 1 + p3, the trace
+// vanishes where p2 u1 = 2 + p3 + u1 / (1 - u1). Both at once (BT): in (p1,
+// p2) at p3 = 2, u1 = 1/3 and p2 = 27/2; in (p1, p3) at p2 = 14, 14 u1^3 -
+// 14 u1^2 + 1 = 0, two roots in (0, 1). The cusp: u1 = 1/2 (p2 = 4 (1 +
+// p3)).
+std::pair<Eigen::Vector2d, Eigen::VectorXd> AbPoint(double u1, double p2, double p3, bool in_p2) {
   const double u2 = p2 * u1 / (1 + p3);
-  return u1 * std::exp(-u2) / (1 - u1);
+  Eigen::VectorXd x(2);
+  x << u1, u2;
+  return {Eigen::Vector2d(u1 * std::exp(-u2) / (1 - u1), in_p2 ? p2 : p3), x};
 }
 
 double BtCubicRoot(double lo, double hi) {
@@ -153,12 +169,49 @@ double BtCubicRoot(double lo, double hi) {
   return 0.5 * (lo + hi);
 }
 
-Case CaseP1P2() { return {"p2", 0.0, 0.35, 8.0, 20.0, {{1.0 / 3, 13.5}}, {0.5, 12.0}, 1}; }
+Case AbCase(const std::string& second) {
+  Case c{"Ab" + std::string(second == "p2" ? "P1P2" : "P1P3"),
+         "ab",
+         "models/ab.toml",
+         "p1",
+         second,
+         {"u1", "u2"}};
+  c.exact_l1 = true;
+  if (second == "p2") {
+    c.first_min = 0, c.first_max = 0.35, c.second_min = 8, c.second_max = 20;
+    c.gh_count = 1;
+    c.exact["BT"] = {AbPoint(1.0 / 3, 13.5, 2, true)};
+    c.exact["CP"] = {AbPoint(0.5, 12, 2, true)};
+  } else {
+    c.first_min = 0, c.first_max = 0.8, c.second_min = 0, c.second_max = 6;
+    c.gh_count = 2;
+    for (double u : {BtCubicRoot(0.3, 0.35), BtCubicRoot(0.9, 0.95)})
+      c.exact["BT"].push_back(AbPoint(u, 14, 14 * u * (1 - u) - 1, false));
+    c.exact["CP"] = {AbPoint(0.5, 14, 2.5, false)};
+  }
+  return c;
+}
 
-Case CaseP1P3() {
-  Case c{"p3", 0.0, 0.8, 0.0, 6.0, {}, {0.5, 2.5}, 2};
-  for (double u : {BtCubicRoot(0.3, 0.35), BtCubicRoot(0.9, 0.95)})
-    c.bogdanov_takens.push_back({u, 14 * u * (1 - u) - 1});
+// Lorenz-84, x' = -y^2 - z^2 - a x + a F, y' = x y - b x z - y + G, z' =
+// b x y + x z - z, a = 1/4, b = 4, in (F, G). At the zero-Hopf point the
+// trace -a + 2 (x - 1) and the determinant of f_x vanish: x = 1 + a/2; the
+// equilibrium there has y = -G (x - 1) / D, z = G b x / D with D = (x -
+// 1)^2 + b^2 x^2, so det f_x = -a D + k G^2 and F = x + (y^2 + z^2) / a.
+Case Lorenz84Case() {
+  Case c{"Lorenz84", "lorenz84", "models/lorenz84.toml", "F", "G", {"x", "y", "z"}, 0, 3, 0, 2};
+  const double a = 0.25, b = 4, x = 1 + a / 2, d = (x - 1) * (x - 1) + b * b * x * x;
+  auto det = [&](double g) {
+    const double y = -g * (x - 1) / d, z = g * b * x / d;
+    Eigen::Matrix3d J;
+    J << -a, -2 * y, -2 * z, y - b * z, x - 1, -b * x, b * y + z, b * x, x - 1;
+    return J.determinant();
+  };
+  const double g = std::sqrt(a * d / (det(1.0) + a * d));
+  Eigen::VectorXd state(3);
+  state << x, -g * (x - 1) / d, g * b * x / d;
+  const double f = x + state.tail(2).squaredNorm() / a;
+  c.exact["ZH"] = {{Eigen::Vector2d(f, g), state}};
+  c.auto_gh_at_zh = 1;
   return c;
 }
 
@@ -204,9 +257,9 @@ std::optional<double> Value(const std::string& field) {
 AutoTwoParameter RunAuto(const Case& c, const std::string& extra) {
   std::ostringstream command;
   command.precision(17);
-  command << Driver() << " ab --second " << c.second << " --range p1=" << c.first_min << ":"
-          << c.first_max << " --range " << c.second << "=" << c.second_min << ":" << c.second_max
-          << " --monitor 4 " << extra;
+  command << Driver() << " " << c.auto_model << " --second " << c.second << " --range " << c.first
+          << "=" << c.first_min << ":" << c.first_max << " --range " << c.second << "="
+          << c.second_min << ":" << c.second_max << (c.exact_l1 ? " --monitor 4" : "") << extra;
   AutoTwoParameter a;
   a.command = command.str();
   const CommandResult r = RunCommand(a.command + " 2>&1");
@@ -297,8 +350,10 @@ Eigen::VectorXd StateFromJson(const json& state, const std::vector<std::string>&
   return x;
 }
 
-CurveData FromJson(const json& curve, const std::string& first, const std::string& second) {
-  const std::vector<std::string> states = {"u1", "u2"};
+CurveData FromJson(const json& curve, const Case& c) {
+  const std::string& first = c.first;
+  const std::string& second = c.second;
+  const std::vector<std::string>& states = c.states;
   CurveData d{curve.at("label"), curve.at("kind"), {}, {}, {}};
   for (const json& p : curve.at("points")) {
     Sample s{p.at(first).get<double>(), p.at(second).get<double>(),
@@ -329,9 +384,9 @@ struct CaseSetup {
 
 CaseSetup MakeSetup(const Case& c) {
   CaseSetup s;
-  s.model = TextModel::LoadFile(testing::SourcePath("models/ab.toml"));
+  s.model = TextModel::LoadFile(testing::SourcePath(c.model_file));
   const ModelInfo& info = s.model->info();
-  s.pair = {info.ParameterIndex("p1"), info.ParameterIndex(c.second)};
+  s.pair = {info.ParameterIndex(c.first), info.ParameterIndex(c.second)};
   s.base = OperatingPoint::Defaults(*s.model);
   s.options.first_min = c.first_min;
   s.options.first_max = c.first_max;
@@ -409,13 +464,45 @@ const CurveData* Find(const std::vector<CurveData>& curves, const std::string& l
   return nullptr;
 }
 
-// AUTO's codimension-two points of one curve (both runs).
+// A GH label of AUTO within 1e-2 of one of its ZH labels on the same curve:
+// AUTO's GH test function, l1, changes sign through its pole at the ZH
+// point (as bifctl's would, twoparam_two_parameter_test.cpp), and AUTO
+// reports that as a GH point.
+bool IsAutoGhAtZh(const AutoTwoParameter& a, const std::string& label, const AutoPoint& gh) {
+  if (gh.type != "GH") return false;
+  for (const AutoCurveRun* run : a.RunsOf(label))
+    for (const AutoPoint& p : run->points)
+      if (p.type == "ZH" &&
+          std::max(RelDiff(gh.first, p.first), RelDiff(gh.second, p.second)) < 1e-2)
+        return true;
+  return false;
+}
+
+// AUTO's codimension-two points of one curve (both runs), without its GH
+// labels at ZH points.
 std::vector<const AutoPoint*> AutoCodimTwo(const AutoTwoParameter& a, const std::string& label) {
   std::vector<const AutoPoint*> out;
   for (const AutoCurveRun* run : a.RunsOf(label))
     for (const AutoPoint& p : run->points)
-      if (p.type == "BT" || p.type == "CP" || p.type == "GH" || p.type == "ZH") out.push_back(&p);
+      if ((p.type == "BT" || p.type == "CP" || p.type == "GH" || p.type == "ZH") &&
+          !IsAutoGhAtZh(a, label, p))
+        out.push_back(&p);
   return out;
+}
+
+// AUTO's GH labels at ZH points, all curves.
+int CountAutoGhAtZh(const AutoTwoParameter& a) {
+  int count = 0;
+  for (const AutoCurveRun& run : a.runs)
+    for (const AutoPoint& p : run.points)
+      if (IsAutoGhAtZh(a, run.label, p)) {
+        std::printf(
+            "  %-4s GH  AUTO (%.11g, %.11g), its GH test function %s there: the pole of l1 "
+            "at its ZH, not a GH point\n",
+            run.label.c_str(), p.first, p.second, p.gh ? std::to_string(*p.gh).c_str() : "-");
+        ++count;
+      }
+  return count;
 }
 
 std::string TypeList(std::vector<std::string> types) {
@@ -448,7 +535,10 @@ std::map<std::string, double> ExpectSameCodimTwo(const AutoTwoParameter& a, cons
       }
     }
     if (nearest == nullptr) continue;  // reported above
-    const double tol = p->type == "BT" ? kBtTol : p->type == "CP" ? kCuspTol : kAutoGhTol;
+    const double tol = p->type == "BT"   ? kBtTol
+                       : p->type == "CP" ? kCuspTol
+                       : p->type == "ZH" ? kZhTol
+                                         : kAutoGhTol;
     std::printf("  %-4s %-3s AUTO (%.11g, %.11g)  bifctl (%.15g, %.15g)  rel %.2g, state %.2g\n",
                 c.label.c_str(), p->type.c_str(), p->first, p->second, nearest->first,
                 nearest->second, best, StateDiff(p->x, nearest->x));
@@ -609,13 +699,16 @@ Differences ExpectAutoPointsOnBifctlCurves(const AutoTwoParameter& a, const Case
       on.p[s.pair.second] = (*z)[n + 1];
       HopfOptions options;
       options.refine = false;
+      if (p.type != "-") continue;  // at ZH, for instance, l1 does not exist
       const double l1 = ComputeHopfNormalForm(*s.model, on, s.pair.first, options).l1;
-      const double exact = p.monitors.at(0);
-      const double de = std::abs(l1 - exact) / (1 + std::abs(exact));
-      EXPECT_LE(de, kL1Tol) << run.label << run.direction << " point " << p.pt << ": " << l1
-                            << " vs " << exact;
-      d.l1_exact = std::max(d.l1_exact, de);
-      if (p.type == "-" && p.gh) {
+      if (!p.monitors.empty()) {
+        const double exact = p.monitors[0];
+        const double de = std::abs(l1 - exact) / (1 + std::abs(exact));
+        EXPECT_LE(de, kL1Tol) << run.label << run.direction << " point " << p.pt << ": " << l1
+                              << " vs " << exact;
+        d.l1_exact = std::max(d.l1_exact, de);
+      }
+      if (p.gh) {
         const double da = std::abs(l1 - *p.gh) / (1 + std::abs(l1));
         EXPECT_LE(da, kAutoL1Tol) << run.label << run.direction << " point " << p.pt << ": " << l1
                                   << " vs AUTO " << *p.gh;
@@ -627,7 +720,7 @@ Differences ExpectAutoPointsOnBifctlCurves(const AutoTwoParameter& a, const Case
   return d;
 }
 
-// Up to `count` regular points of each curve, spread along it, two points
+// Up to `count` regular points of each curve, spread along it, three points
 // away from its ends and codimension-two points (Hopf curves: Hopf points
 // only), and the parameter that moves faster there.
 struct Pick {
@@ -637,14 +730,35 @@ struct Pick {
   double value = 0;
 };
 
-std::vector<Pick> PickPoints(const std::vector<CurveData>& curves, int count) {
+// Nor near the start, the sweep's point (`starts`: its first parameter by
+// label, the second at `second`): AUTO locates no UZ point on its first
+// step from there.
+std::vector<Pick> PickPoints(const std::vector<CurveData>& curves,
+                             const std::vector<AutoSweepPoint>& starts, double second, int count) {
   std::vector<Pick> picks;
   for (const CurveData& curve : curves) {
     const int n = static_cast<int>(curve.points.size());
+    int start = 0;
+    for (const AutoSweepPoint& p : starts) {
+      if (p.label != curve.label) continue;
+      auto distance = [&](int i) {
+        return std::abs(curve.points[i].first - p.first) +
+               std::abs(curve.points[i].second - second);
+      };
+      for (int i = 1; i < n; ++i)
+        if (distance(i) < distance(start)) start = i;
+    }
     std::vector<int> candidates;
-    for (int i = 2; i + 2 < n; ++i) {
+    for (int i = 3; i + 3 < n; ++i) {
       bool clear = !curve.points[i].kappa || *curve.points[i].kappa > 1e-2;
-      for (const Special& s : curve.codim2) clear = clear && std::abs(s.index - i) > 2;
+      clear = clear && std::abs(i - start) > 3;
+      for (const Special& s : curve.codim2) clear = clear && std::abs(s.index - i) > 3;
+      // The parameter AUTO is asked about must not turn nearby (at a cusp
+      // both turn): AUTO would miss a value passed twice within one step.
+      const int faster = FasterParameter(curve.points[i - 1], curve.points[i + 1]);
+      auto key = [&](int k) { return faster ? curve.points[k].second : curve.points[k].first; };
+      for (int k = i - 3; k < i + 3; ++k)
+        clear = clear && (key(k + 1) > key(k)) == (key(i + 1) > key(i - 1));
       if (clear) candidates.push_back(i);
     }
     const int m = static_cast<int>(candidates.size());
@@ -671,7 +785,7 @@ std::string UzrArguments(const std::vector<Pick>& picks, const Case& c) {
   second.precision(17);
   for (const Pick& p : picks) (p.faster ? second : first) << "," << p.value;
   std::string out;
-  if (!first.str().empty()) out += " --uzr p1=" + first.str().substr(1);
+  if (!first.str().empty()) out += " --uzr " + c.first + "=" + first.str().substr(1);
   if (!second.str().empty()) out += " --uzr " + c.second + "=" + second.str().substr(1);
   return out;
 }
@@ -743,22 +857,25 @@ void ExpectSameEnds(const AutoTwoParameter& a, const CurveData& c) {
   for (const std::string& e : c.ends) EXPECT_EQ(e, "bound") << c.label;
 }
 
-// BT and CP of a curve against the closed forms of the case.
+// The codimension-two points of a curve that have closed forms in the case
+// against them: both parameters relative, and the state.
 void ExpectClosedForms(const std::vector<Special>& found, const Case& c, double tol,
-                       const std::string& who) {
-  const bool p2 = c.second == "p2";
+                       double state_tol, const std::string& who) {
   for (const Special& s : found) {
-    std::vector<std::pair<double, double>> exact;
-    if (s.type == "BT") exact = c.bogdanov_takens;
-    if (s.type == "CP") exact = {c.cusp};
-    if (exact.empty()) continue;
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& [u1, other] : exact) {
-      const double p1 = p2 ? P1OnBranch(u1, other, 2.0) : P1OnBranch(u1, 14.0, other);
-      best = std::min(best, std::max({RelDiff(s.first, p1), RelDiff(s.second, other)}));
+    const auto exact = c.exact.find(s.type);
+    if (exact == c.exact.end()) continue;
+    double best = std::numeric_limits<double>::infinity(), state = 0;
+    for (const auto& [parameters, x] : exact->second) {
+      const double d = std::max(RelDiff(s.first, parameters[0]), RelDiff(s.second, parameters[1]));
+      if (d < best) {
+        best = d;
+        state = StateDiff(s.x, x);
+      }
     }
-    std::printf("  %s %s against the closed form: rel %.2g\n", who.c_str(), s.type.c_str(), best);
+    std::printf("  %s %s against the closed form: rel %.2g, state %.2g\n", who.c_str(),
+                s.type.c_str(), best, state);
     EXPECT_LE(best, tol) << who << " " << s.type << " at " << s.first << ", " << s.second;
+    EXPECT_LE(state, state_tol) << who << " " << s.type << " at " << s.first << ", " << s.second;
   }
 }
 
@@ -796,33 +913,43 @@ TEST_P(Auto07pTwoParameterTest, LibraryCurvesFromTheSweep) {
   const CaseSetup s = MakeSetup(c);
   const LibraryRun bifctl = RunLibrary(s);
   ASSERT_EQ(bifctl.curves.size(), 3u);  // LP1, LP2, HB1
-  std::printf("ab in (p1, %s): AUTO-07p's own run\n", c.second.c_str());
+  std::printf("%s: AUTO-07p's own run\n", c.name.c_str());
   const AutoTwoParameter plain = RunAuto(c, "");
   ExpectSameSweep(plain, SweepSpecials(bifctl.sweep));
+  EXPECT_EQ(CountAutoGhAtZh(plain), c.auto_gh_at_zh);
   for (const CurveData& curve : bifctl.curves) {
     ExpectSameCodimTwo(plain, curve);
     ExpectSameEnds(plain, curve);
-    ExpectClosedForms(curve.codim2, c, kClosedFormTol, "bifctl " + curve.label);
-    ExpectClosedForms(AsSpecials(AutoCodimTwo(plain, curve.label)), c, kBtTol,
+    ExpectClosedForms(curve.codim2, c, kClosedFormTol, kClosedFormTol, "bifctl " + curve.label);
+    // AUTO's cusp lies 1e-7 off in the state (its finite-difference test
+    // function), not in the parameters, which are stationary there.
+    ExpectClosedForms(AsSpecials(AutoCodimTwo(plain, curve.label)), c, kBtTol, 1e-6,
                       "AUTO " + curve.label);
   }
   const Differences on_bifctl = ExpectAutoPointsOnBifctlCurves(plain, s);
   std::printf(
       "  %d AUTO points on bifctl's curves: parameter %.2g, state %.2g, omega %.2g; l1 against "
-      "the exact one %.2g, against AUTO's (%d points) %.2g\n",
-      on_bifctl.points, on_bifctl.parameter, on_bifctl.state, on_bifctl.omega, on_bifctl.l1_exact,
-      on_bifctl.l1_points, on_bifctl.l1_auto);
+      "AUTO's (%d points) %.2g",
+      on_bifctl.points, on_bifctl.parameter, on_bifctl.state, on_bifctl.omega, on_bifctl.l1_points,
+      on_bifctl.l1_auto);
+  if (c.exact_l1) std::printf(", against the exact one %.2g", on_bifctl.l1_exact);
+  std::printf("\n");
   EXPECT_GT(on_bifctl.l1_points, 100);
 
-  const std::vector<Pick> picks = PickPoints(bifctl.curves, 8);
+  const std::vector<Pick> picks =
+      PickPoints(bifctl.curves, plain.sweep, s.base.p[s.pair.second], 8);
   ASSERT_GE(picks.size(), 20u);
-  std::printf("ab in (p1, %s): AUTO-07p at %zu of bifctl's points and at l1 = 0\n",
-              c.second.c_str(), picks.size());
-  const AutoTwoParameter asked = RunAuto(c, UzrArguments(picks, c) + kAtZeroOfExactL1);
+  std::printf("%s: AUTO-07p at %zu of bifctl's points%s\n", c.name.c_str(), picks.size(),
+              c.exact_l1 ? " and at l1 = 0" : "");
+  const AutoTwoParameter asked =
+      RunAuto(c, UzrArguments(picks, c) + (c.exact_l1 ? kAtZeroOfExactL1 : ""));
   const Differences on_auto = ExpectBifctlPointsOnAutoCurves(asked, bifctl.curves, picks);
   std::printf("  %d bifctl points on AUTO's curves: parameter %.2g, state %.2g, omega %.2g\n",
               on_auto.points, on_auto.parameter, on_auto.state, on_auto.omega);
-  ExpectGhAtZeroOfExactL1(asked, *Find(bifctl.curves, "HB1"), c.gh_count);
+  if (c.exact_l1) ExpectGhAtZeroOfExactL1(asked, *Find(bifctl.curves, "HB1"), c.gh_count);
+  int gh = 0;
+  for (const Special& p : Find(bifctl.curves, "HB1")->codim2) gh += p.type == "GH";
+  EXPECT_EQ(gh, c.gh_count);
   PrintCoefficients(bifctl.curves);
 }
 
@@ -830,12 +957,12 @@ TEST_P(Auto07pTwoParameterTest, CurveCommandEndToEnd) {
   const Case c = GetParam();
   const fs::path file =
       fs::temp_directory_path() /
-      ("bifctl_auto07p_twoparam_" + std::to_string(::getpid()) + "_" + c.second + ".json");
+      ("bifctl_auto07p_twoparam_" + std::to_string(::getpid()) + "_" + c.name + ".json");
   std::ostringstream arguments;
   arguments.precision(17);
-  arguments << "curve " << Quote(testing::SourcePath("models/ab.toml")) << " --params p1,"
-            << c.second << " --range p1=" << c.first_min << ":" << c.first_max << " --range "
-            << c.second << "=" << c.second_min << ":" << c.second_max << " --json "
+  arguments << "curve " << Quote(testing::SourcePath(c.model_file)) << " --params " << c.first
+            << "," << c.second << " --range " << c.first << "=" << c.first_min << ":" << c.first_max
+            << " --range " << c.second << "=" << c.second_min << ":" << c.second_max << " --json "
             << Quote(file.string());
   const testing::CommandResult r = testing::RunBifctl(arguments.str());
   ASSERT_EQ(r.exit_code, 0) << arguments.str() << "\n" << r.output;
@@ -844,7 +971,7 @@ TEST_P(Auto07pTwoParameterTest, CurveCommandEndToEnd) {
   fs::remove(file);
   ASSERT_FALSE(j.is_discarded());
   std::vector<CurveData> curves;
-  for (const json& curve : j.at("curves")) curves.push_back(FromJson(curve, "p1", c.second));
+  for (const json& curve : j.at("curves")) curves.push_back(FromJson(curve, c));
   ASSERT_EQ(curves.size(), 3u);
   EXPECT_EQ(curves[0].label, "LP1");
   EXPECT_EQ(curves[1].label, "LP2");
@@ -857,15 +984,20 @@ TEST_P(Auto07pTwoParameterTest, CurveCommandEndToEnd) {
     ExpectSameCodimTwo(plain, curve);
     ExpectSameEnds(plain, curve);
   }
-  const std::vector<Pick> picks = PickPoints(curves, 8);
+  const CaseSetup s = MakeSetup(c);
+  const std::vector<Pick> picks = PickPoints(curves, plain.sweep, s.base.p[s.pair.second], 8);
   ASSERT_GE(picks.size(), 20u);
-  const AutoTwoParameter asked = RunAuto(c, UzrArguments(picks, c) + kAtZeroOfExactL1);
+  const AutoTwoParameter asked =
+      RunAuto(c, UzrArguments(picks, c) + (c.exact_l1 ? kAtZeroOfExactL1 : ""));
   const Differences on_auto = ExpectBifctlPointsOnAutoCurves(asked, curves, picks);
   std::printf(
       "  %d points of 'bifctl curve' on AUTO's curves: parameter %.2g, state %.2g, omega "
       "%.2g\n",
       on_auto.points, on_auto.parameter, on_auto.state, on_auto.omega);
-  ExpectGhAtZeroOfExactL1(asked, curves[2], c.gh_count);
+  if (c.exact_l1) ExpectGhAtZeroOfExactL1(asked, curves[2], c.gh_count);
+  int gh = 0;
+  for (const Special& p : curves[2].codim2) gh += p.type == "GH";
+  EXPECT_EQ(gh, c.gh_count);
 }
 
 // The second Lyapunov coefficient at the GH point of ab in (p1, p2) against
@@ -893,7 +1025,7 @@ class Auto07pSecondLyapunovTest : public ::testing::Test {
 };
 
 TEST_F(Auto07pSecondLyapunovTest, AbFoldOfCyclesNearTheGeneralisedHopfPoint) {
-  const CaseSetup s = MakeSetup(CaseP1P2());
+  const CaseSetup s = MakeSetup(AbCase("p2"));
   const LibraryRun bifctl = RunLibrary(s);
   const CurveData* hopf = Find(bifctl.curves, "HB1");
   ASSERT_NE(hopf, nullptr);
@@ -953,9 +1085,10 @@ TEST_F(Auto07pSecondLyapunovTest, AbFoldOfCyclesNearTheGeneralisedHopfPoint) {
   EXPECT_NEAR(extrapolated, 1.0, 5e-4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Ab, Auto07pTwoParameterTest, ::testing::Values(CaseP1P2(), CaseP1P3()),
+INSTANTIATE_TEST_SUITE_P(Models, Auto07pTwoParameterTest,
+                         ::testing::Values(AbCase("p2"), AbCase("p3"), Lorenz84Case()),
                          [](const ::testing::TestParamInfo<Case>& info) {
-                           return "P1" + std::string(info.param.second == "p2" ? "P2" : "P3");
+                           return info.param.name;
                          });
 
 }  // namespace

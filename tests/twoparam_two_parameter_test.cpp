@@ -187,6 +187,43 @@ z = "mu2*z - z^3"
   EXPECT_EQ(OfType(cz, CodimTwoType::kDoubleHopf).size(), 0u);
 }
 
+// Lorenz-84 (x' = -y^2 - z^2 - a x + a F, y' = x y - b x z - y + G, z' =
+// b x y + x z - z, a = 1/4, b = 4) in (F, G): its Hopf curve and its fold
+// curve meet at a zero-Hopf point, where the trace -a + 2 (x - 1) of the
+// Jacobian vanishes with its determinant, at x = 1 + a/2. There l1 has a
+// pole (f_x is singular in h11 = -A^-1 B(q, conj q)) and changes sign
+// through it: not a generalised Hopf point (there is none in this box).
+// AUTO-07p reports one next to its ZH there (tests/auto07p_twoparam_test).
+TEST(TwoParameter, NoGeneralisedHopfPointAtThePoleOfL1AtAZeroHopfPoint) {
+  auto model = ModelFromText(R"toml(
+[states]
+x = 1.0151
+y = -0.000458
+z = 0.1231
+[parameters]
+F = 1.0757
+G = 0.5
+a = 0.25
+b = 4.0
+[equations]
+x = "-y^2 - z^2 - a*x + a*F"
+y = "x*y - b*x*z - y + G"
+z = "b*x*y + x*z - z"
+)toml");
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, OperatingPoint::Defaults(*model), 0);
+  EXPECT_NEAR(h.point.p[0], 1.0757563704, 1e-9);
+  const TwoParameterCurve c = ContinueHopfCurve(model, h, {0, 1}, Box(0, 3, 0, 2));
+  EXPECT_EQ(OfType(c, CodimTwoType::kGeneralisedHopf).size(), 0u);
+  const auto zh = OfType(c, CodimTwoType::kZeroHopf);
+  ASSERT_EQ(zh.size(), 1u);
+  EXPECT_NEAR(c.points[zh[0]->index].point.x[0], 1.125, 1e-10);
+  // l1 changes sign across it, through a pole.
+  const double before = c.points[zh[0]->index - 2].hopf->l1;
+  const double after = c.points[zh[0]->index + 2].hopf->l1;
+  EXPECT_LT(before * after, 0.0);
+  EXPECT_GT(std::min(std::abs(before), std::abs(after)), 10.0);
+}
+
 // HP115 in (alpha, n3): the Hopf point does not move with n3 and beta2 is
 // affine in it (docs/hp115.md), vanishing at n3 = -1.3486: the generalised
 // Hopf point of the paper's finding, where the boundary turns dangerous.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <memory>
 
@@ -111,6 +112,34 @@ bool HasImaginaryPair(const Eigen::VectorXcd& others) {
   for (int j = 0; j < others.size(); ++j)
     if (others[j].imag() > 1e-8 * scale && std::abs(others[j].real()) <= 1e-6 * scale) return true;
   return false;
+}
+
+// l1 has a pole where a further eigenvalue reaches 0 (a zero-Hopf point:
+// h11 = -A^-1 B(q, conj q)) or 2 i omega (a 1:2 double-Hopf point: h20 =
+// (2 i omega - A)^-1 B(q, q)), and changes sign through it. A sign change of
+// l1 over a step on which the ZH or HH test function also changes sign is
+// that pole, not a generalised Hopf point, unless l1 was located at a zero
+// there (as MatCont's singularity matrix requires the ZH and HH tests not
+// to vanish at GH). `index` is the GH event in `halves`; the step is
+// between the regular points before and after it.
+bool IsPoleOfL1(const Halves& halves, int index) {
+  const int n = static_cast<int>(halves.points.size());
+  int before = index - 1, after = index + 1;
+  while (before >= 0 && halves.points[before].event >= 0) --before;
+  while (after < n && halves.points[after].event >= 0) ++after;
+  if (before < 0 || after >= n) return false;
+  const std::vector<double>& a = halves.points[before].tests;
+  const std::vector<double>& b = halves.points[after].tests;
+  const std::vector<double>& at = halves.points[index].tests;
+  bool other_crossing = false;
+  for (size_t k : {size_t{2}, size_t{3}})  // ZH, HH (kHopfCurveTests)
+    if (k < a.size() && k < b.size() && std::isfinite(a[k]) && std::isfinite(b[k]) &&
+        (a[k] > 0) != (b[k] > 0))
+      other_crossing = true;
+  if (!other_crossing) return false;
+  const bool zero = halves.points[index].located && at.size() > 1 && std::isfinite(at[1]) &&
+                    std::abs(at[1]) <= 1e-6 * std::max(std::abs(a[1]), std::abs(b[1]));
+  return !zero;
 }
 
 CodimTwoPoint MakeCodimTwo(CodimTwoType type, int index, const CurvePoint& p) {
@@ -249,6 +278,7 @@ TwoParameterCurve ContinueHopfCurve(ModelPtr model, const HopfNormalForm& hopf,
         !HasImaginaryPair(OtherEigenvaluesOfHopf(sample.eigenvalues, sample.kappa)))
       continue;  // the others hold a neutral saddle, no second Hopf pair
     if (type == CodimTwoType::kZeroHopf && sample.kappa <= 0) continue;
+    if (type == CodimTwoType::kGeneralisedHopf && IsPoleOfL1(halves, index)) continue;
     CodimTwoPoint c = MakeCodimTwo(type, index, p);
     if (type == CodimTwoType::kBogdanovTakens) {
       const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, sample.point);
