@@ -23,7 +23,8 @@ set(BIFCTL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 # The parsers and what they need; the F-16 data are left out (an empty
 # table list: the built-in F-16 models are not fuzzed).
 set(FUZZ_SOURCES
-  model/errors.cpp model/expression.cpp model/input_file.cpp model/model.cpp
+  limits/paths.cpp limits/utf8.cpp
+  model/errors.cpp model/expression.cpp model/input_file.cpp model/input_files.cpp model/model.cpp
   model/source_text.cpp model/tape.cpp model/text_model.cpp model/toml_guard.cpp
   model/values.cpp
   aircraft/aircraft_build_ups.cpp aircraft/aircraft_document.cpp aircraft/aircraft_file.cpp

@@ -227,10 +227,10 @@ TEST_F(CliLimits, ABranchThatGrowsToTheBudgetStopsAndIsWrittenWithItsReason) {
   EXPECT_EQ(branch["termination"], "memory_limit");
   const size_t points = branch["points"].size();
   // The JSON and CSV need 18.5 times what the points take: these get 4 MB /
-  // 19.5, 448 bytes each for HP115, room for two more kept at each step.
-  EXPECT_EQ(points, 456u);
-  EXPECT_NE(r.output.find("stopped at the memory budget of 205 KB: the 456 points kept take 204 "
-                          "KB (at alpha = 0.010000455)"),
+  // 19.5, 592 bytes each for HP115, room for two more kept at each step.
+  EXPECT_EQ(points, 345u);
+  EXPECT_NE(r.output.find("stopped at the memory budget of 205 KB: the 345 points kept take 204 "
+                          "KB (at alpha = 0.010000344)"),
             std::string::npos)
       << r.output;
   EXPECT_NEAR(branch["points"][points - 1]["parameter"].get<double>(), 0.01 + (points - 1) * 1e-9,
@@ -384,15 +384,16 @@ TEST_F(CliLimits, AStandardOutputThatCannotBeWrittenIsAnError) {
   EXPECT_EQ(r.output, "error: cannot write to standard output: Bad file descriptor\n");
 }
 
-// Memory that runs out in spite of the estimates (here: reading a CSV of 3
-// million runs under an address-space limit of 100 MB) is reported as what
-// it is, not as an internal error.
+// Memory that runs out in spite of the estimates (here: reading a CSV of a
+// million runs, within the 4 MiB limit on input files, under an
+// address-space limit of 60 MB) is reported as what it is, not as an
+// internal error.
 TEST_F(CliLimits, RunningOutOfMemoryIsAClearMessage) {
   if (kSanitized) GTEST_SKIP() << "a sanitizer's shadow memory does not fit under ulimit -v";
   std::string text = "phi\n";
-  for (int k = 0; k < 3000000; ++k) text += "0.1\n";
+  for (int k = 0; k < 1000000; ++k) text += "0.1\n";
   const std::string runs = Write("runs.csv", text);
-  const Result r = RunShell("ulimit -v 100000 && {bifctl} simulate hp115 --t 1 --ensemble " + runs);
+  const Result r = RunShell("ulimit -v 60000 && {bifctl} simulate hp115 --t 1 --ensemble " + runs);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_EQ(r.output.rfind("error: out of memory: the request needs more memory than this "
                            "process can get",

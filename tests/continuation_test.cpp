@@ -336,7 +336,7 @@ TEST(ContinuationMemory, StopsAtTheBudgetWithThePointsOfTheUnlimitedBranch) {
   EXPECT_LE(cut.points.size() * point, o.max_memory.bytes());
   EXPECT_EQ(cut.points.back().type, PointType::kEnd);
   EXPECT_NE(
-      cut.message.find("stopped at the memory budget of 45.0 KB: the 99 points kept take 44.4 KB"),
+      cut.message.find("stopped at the memory budget of 59.5 KB: the 99 points kept take 58.6 KB"),
       std::string::npos)
       << cut.message;
   for (size_t k = 0; k + 1 < cut.points.size(); ++k) {

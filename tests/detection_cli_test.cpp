@@ -86,6 +86,23 @@ TEST(DetectionCli, DegenerateHopfPointPrintsNoVerdictNoNanNoInf) {
     const auto j = nlohmann::json::parse(json);
     EXPECT_EQ(j["hopf_points"][0]["criticality"], "degenerate");
     EXPECT_FALSE(j["hopf_points"][0].contains("mu2"));
+    // The next order decides: l2 = 4 d = -4 (d = -1, the file's default).
+    EXPECT_NEAR(j["hopf_points"][0]["degenerate"]["l2"].get<double>(), -4.0, 1e-10);
+    EXPECT_NEAR(j["hopf_points"][0]["degenerate"]["l1"].get<double>(), 0.0, 1e-12);
+    EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(l2 \(second Lyapunov\)\s+-4\s)")))
+        << r.output;
+    EXPECT_NE(r.output.find("l2 < 0: at this point the onset is soft"), std::string::npos)
+        << r.output;
+  }
+  {
+    // d > 0: a hard onset, said so; on a branch the one-line form.
+    const auto r = RunBifctl("continue " + Model("bautin.toml") +
+                             " --set c=0 --set d=0.5 --param mu --from -0.5 --to 0.5 --quiet");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("degenerate: l2 = 2; l2 > 0: at this point the onset is hard"),
+              std::string::npos)
+        << r.output;
+    ExpectNoNonFinite(r.output);
   }
   // Tiny but exact (no cancellation): the cubic normal form's verdict, and
   // still nothing that is not a number.

@@ -32,7 +32,7 @@ TEST(InputFile, NamesWhatIsWrong) {
   EXPECT_EQ(ErrorOf(dir), dir + ": error: is a directory, not a model file");
   EXPECT_NE(ErrorOf(dir + "/no/such/file.toml")
                 .find("file.toml: error: cannot open the model "
-                      "file (No such file or directory)"),
+                      "file: No such file or directory"),
             std::string::npos);
   // A device without end is refused at the limit, not read forever.
   EXPECT_EQ(ErrorOf("/dev/zero"),

@@ -76,7 +76,9 @@ class BranchCommand : public Command {
       at.p[parameter] = ParseOptionValue(at_, "--at");
       const HopfNormalForm h = ComputeHopfNormalForm(*s.model, at, parameter, hopf_options);
       out << FormatHopf(info, h, "HB1");
-      json j = {{"model", ToJson(info)}, {"hopf_points", json::array({ToJson(info, h)})}};
+      json point = ToJson(info, h);
+      out << DescribeDegenerateHopf(*s.model, h, true, &point);
+      json j = {{"model", ToJson(info)}, {"hopf_points", json::array({point})}};
       if (!no_sensitivity_) {
         const auto rows = ComputeHopfSensitivities(*s.model, h, hopf_options);
         out << "\n" << FormatSensitivity(h, rows);

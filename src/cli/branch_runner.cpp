@@ -11,6 +11,7 @@
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/twoparam/degenerate_hopf.hpp"
 
 namespace bifctl {
 
@@ -124,6 +125,7 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
                              "{:.8g}  ({})\n",
                              label, h.parameter_name, h.mu_c, h.omega, h.beta2, h.ShortVerdict());
         j = ToJson(info, h);
+        a.text += DescribeDegenerateHopf(model, h, full, &j);
         a.hopf.push_back(h);
       } else if (p.type == PointType::kFold) {
         const FoldNormalForm f =
@@ -158,6 +160,23 @@ SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, i
     }
   }
   return a;
+}
+
+std::string DescribeDegenerateHopf(const Model& model, const HopfNormalForm& h, bool full,
+                                   nlohmann::json* j) {
+  std::string note;
+  const std::optional<DegenerateHopfAnalysis> d = AnalyseDegenerateHopf(model, h, &note);
+  if (!d) {
+    if (note.empty()) return "";
+    (*j)["degenerate"] = {{"note", note}};
+    return fmt::format("  {}\n", note);
+  }
+  (*j)["degenerate"] = {{"l1", d->l1}, {"l2", d->l2}, {"verdict", d->verdict}};
+  if (!full) return fmt::format("        degenerate: l2 = {:.8g}; {}\n", d->l2, d->verdict);
+  return fmt::format(
+      "  {:<26} {:.10g}   (generalised Hopf normal form, Kuznetsov 1999)\n"
+      "  {:<26} {}\n",
+      "l2 (second Lyapunov)", d->l2, "at fifth order", d->verdict);
 }
 
 }  // namespace bifctl

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "bifctl/limits/paths.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/input_files.hpp"
 #include "bifctl/model/input_limits.hpp"
@@ -20,8 +21,8 @@ std::string ReadInputFile(const std::string& path, const std::string& what) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw InputError({path, 0, 0}, fmt::format("cannot open the {} ({})", what,
-                                               std::strerror(errno ? errno : ENOENT)));
+    throw InputError({path, 0, 0}, fmt::format("cannot open the {}: {}", what,
+                                               DescribeOpenFailure(path, errno ? errno : ENOENT)));
   }
   std::string text;
   char buffer[1 << 16];

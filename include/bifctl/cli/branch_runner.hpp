@@ -43,4 +43,11 @@ struct SpecialAnalysis {
 SpecialAnalysis AnalyseSpecialPoints(const Model& model, const Branch& branch, int normalise,
                                      bool full, int* hopf_count);
 
+// At a Hopf point whose beta2 is zero or nearly zero: the second Lyapunov
+// coefficient and what it says (twoparam/degenerate_hopf.hpp), as lines of
+// the summary (`full`: a block, otherwise one line) and as "degenerate" in
+// the point's JSON `j`. Nothing for any other Hopf point.
+std::string DescribeDegenerateHopf(const Model& model, const HopfNormalForm& h, bool full,
+                                   nlohmann::json* j);
+
 }  // namespace bifctl
