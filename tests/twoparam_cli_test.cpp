@@ -56,6 +56,47 @@ TEST(TwoParameterCli, Hp115HopfCurveWithItsGeneralisedHopfPoint) {
   EXPECT_NE(html.find("two-parameter-diagram"), std::string::npos);
 }
 
+// A feedback gain as the second parameter: the closed loop of the README's
+// cubic dCn design (dCn = K beta^3, so K adds to n3) has its Hopf curve in
+// (alpha, K), whose GH point is the smallest gain that makes the boundary
+// safe. It must sit where the open loop's GH in (alpha, n3) puts it:
+// K = n3* - n3 = -1.3485528644 - 2.65.
+TEST(TwoParameterCli, Hp115GainMakingTheBoundarySafeIsTheOpenLoopsGeneralisedHopfPoint) {
+  const std::string out = TempPath("hp115-gain-design");
+  const auto d = RunBifctl(
+      "design hp115 --param alpha --near 0.275 --input dCn --measure beta --terms cubic "
+      "--target-beta2 -10.22 --quiet --out " +
+      out);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  const std::string json_path = TempPath("hp115-gain-curve.json");
+  const auto r = RunBifctl("curve " + out +
+                           "/closed_loop.toml --params alpha,K_dCn_beta3 --range alpha=0.05:0.6 "
+                           "--range K_dCn_beta3=-20:20 --json " +
+                           json_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json j = json::parse(ReadFile(json_path));
+  ASSERT_EQ(j["curves"].size(), 1u);
+  const json& curve = j["curves"][0];
+  ASSERT_EQ(curve["codim2_points"].size(), 1u);
+  const json& gh = curve["codim2_points"][0];
+  EXPECT_EQ(gh["type"], "GH");
+  EXPECT_NEAR(gh["K_dCn_beta3"].get<double>(), -1.3485528644 - 2.65, 1e-8);
+  EXPECT_NEAR(gh["alpha"].get<double>(), 0.2753014972, 1e-9);
+  // Dangerous for smaller gains, degenerate at the GH point, safe for
+  // larger ones (the design's gain, about 12, among them).
+  const double gain_gh = gh["K_dCn_beta3"].get<double>();
+  const json& stretches = curve["stretches"];
+  ASSERT_EQ(stretches.size(), 3u);
+  EXPECT_EQ(stretches[0]["kind"], "dangerous");
+  EXPECT_NEAR(stretches[0]["K_dCn_beta3"][0].get<double>(), -20.0, 1e-12);
+  EXPECT_LT(stretches[0]["K_dCn_beta3"][1].get<double>(), gain_gh);
+  EXPECT_EQ(stretches[1]["kind"], "degenerate");
+  EXPECT_EQ(stretches[1]["K_dCn_beta3"][0].get<double>(), gain_gh);
+  EXPECT_EQ(stretches[2]["kind"], "safe");
+  EXPECT_GT(stretches[2]["K_dCn_beta3"][0].get<double>(), gain_gh);
+  EXPECT_NEAR(stretches[2]["K_dCn_beta3"][1].get<double>(), 20.0, 1e-12);
+}
+
 TEST(TwoParameterCli, MapOfTheBogdanovTakensNormalFormHasBothCurvesThroughTheBTPoint) {
   const std::string json_path = TempPath("bt-map.json");
   const auto r = RunBifctl("map " + SourcePath("tests/models/bogdanov_takens.toml") +
