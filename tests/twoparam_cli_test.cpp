@@ -97,6 +97,59 @@ TEST(TwoParameterCli, Hp115GainMakingTheBoundarySafeIsTheOpenLoopsGeneralisedHop
   EXPECT_NEAR(stretches[2]["K_dCn_beta3"][1].get<double>(), 20.0, 1e-12);
 }
 
+// design --map and report --map: open and closed loop over one box, and
+// over which n3 each keeps the boundary safe. The cubic law adds its gain
+// (about 12) to n3, so the closed loop's GH point moves to n3* - 12, out of
+// the box: safe over all of it.
+TEST(TwoParameterCli, DesignAndReportMapOpenAndClosedLoopSideBySide) {
+  const std::string json_path = TempPath("hp115-design-map.json");
+  const std::string design =
+      "hp115 --param alpha --from 0.05 --to 0.6 --input dCn --measure beta --terms cubic "
+      "--target-beta2 -10.22 --map n3=-10:5 --quiet ";
+  const auto d = RunBifctl("design " + design + "--json " + json_path);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("open loop: 1 curve, 1 codimension-two point; safe for n3 in "
+                          "[-1.348552864, 5]; dangerous for n3 in [-10, -1.348552864]\n"),
+            std::string::npos)
+      << d.output;
+  EXPECT_NE(d.output.find("closed loop: 1 curve, 0 codimension-two points; safe for n3 in "
+                          "[-10, 5]; never dangerous\n"),
+            std::string::npos)
+      << d.output;
+  const json j = json::parse(ReadFile(json_path));
+  const json& maps = j["two_parameter"]["maps"];
+  ASSERT_EQ(maps.size(), 2u);
+  EXPECT_EQ(maps[0]["name"], "open loop");
+  EXPECT_NEAR(maps[0]["dangerous"][0][1].get<double>(), -1.3485528644, 1e-8);
+  EXPECT_NEAR(maps[0]["curves"][0]["codim2_points"][0]["n3"].get<double>(), -1.3485528644, 1e-8);
+  EXPECT_EQ(maps[1]["name"], "closed loop");
+  EXPECT_TRUE(maps[1]["dangerous"].empty());
+  EXPECT_EQ(maps[1]["safe"][0][0].get<double>(), -10.0);
+  EXPECT_EQ(maps[1]["safe"][0][1].get<double>(), 5.0);
+
+  const std::string report_path = TempPath("hp115-design-map.html");
+  const auto r = RunBifctl("report " + design + "--no-cycles --out " + report_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("closed loop: 1 curve, 0 codimension-two points; safe for n3 in "
+                          "[-10, 5]; never dangerous\n"),
+            std::string::npos)
+      << r.output;
+  const std::string html = ReadFile(report_path);
+  EXPECT_NE(html.find("two-parameter-diagram"), std::string::npos);
+  EXPECT_NE(html.find("closed loop: safe for n3 in [-10, 5]"), std::string::npos);
+
+  // --map needs the range of the first parameter, and a second one.
+  const auto near = RunBifctl(
+      "design hp115 --param alpha --near 0.275 --input dCn --measure beta --terms cubic "
+      "--target-beta2 -10.22 --map n3=-10:5");
+  EXPECT_EQ(near.exit_code, 2) << near.output;
+  EXPECT_NE(near.output.find("--map needs --from and --to"), std::string::npos) << near.output;
+  const auto same = RunBifctl("report hp115 --param alpha --from 0.05 --to 0.6 --map alpha=0:1");
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_NE(same.output.find("the second parameter must differ from alpha"), std::string::npos)
+      << same.output;
+}
+
 TEST(TwoParameterCli, MapOfTheBogdanovTakensNormalFormHasBothCurvesThroughTheBTPoint) {
   const std::string json_path = TempPath("bt-map.json");
   const auto r = RunBifctl("map " + SourcePath("tests/models/bogdanov_takens.toml") +

@@ -16,6 +16,7 @@
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/design_runner.hpp"
+#include "bifctl/cli/map_runner.hpp"
 #include "bifctl/control/closed_loop.hpp"
 #include "bifctl/control/design.hpp"
 #include "bifctl/control/export.hpp"
@@ -87,6 +88,7 @@ class DesignCommand : public Command {
                     "write the design report as JSON (- for stdout)");
     AddMemoryOption(cmd, &max_memory_);
     AddQuietOption(cmd, &quiet_);
+    AddMapOptions(cmd, &map_);
     return cmd;
   }
 
@@ -114,6 +116,17 @@ class DesignCommand : public Command {
     }
     if (out_dir_ == "-")
       throw InputError("--out names a directory (for six files), not standard output");
+    std::optional<MapRequest> map_request;
+    if (!map_.spec.empty()) {
+      if (stationary || !schedule_.empty())
+        throw InputError("--map is for one Hopf design, not with " +
+                         (stationary ? "--point " + point : std::string("--schedule")));
+      if (from_.empty() || to_.empty())
+        throw InputError(
+            fmt::format("--map needs --from and --to: the range of {} of the maps", parameter_));
+      map_request = ParseMapArgs(info, parameter, ParseOptionValue(from_, "--from"),
+                                 ParseOptionValue(to_, "--to"), map_);
+    }
     OutputFiles outputs(standard_output);
     AddOutputs(args_, &outputs);
     if (!out_dir_.empty()) {
@@ -163,6 +176,16 @@ class DesignCommand : public Command {
         {"beta2_polynomial", PolynomialJson(d)},
         {"verification",
          {{"mu_c_shift", v.mu_c_shift}, {"beta2_error", v.beta2_error}, {"passed", v.passed()}}}};
+    if (map_request) {
+      // Open and closed loop over the same box: where the law keeps the
+      // boundary safe.
+      const ModelPtr closed = TextModel::LoadString(closed_loop, info.name + "_closed_loop.toml");
+      const std::vector<LoopMap> maps = {
+          ComputeLoopMap("open loop", s.model, s.at, *map_request),
+          ComputeLoopMap("closed loop", closed, OperatingPoint::Defaults(*closed), *map_request)};
+      out << "\n" << FormatLoopMaps(*map_request, maps);
+      report["two_parameter"] = ToJson(*map_request, maps);
+    }
     // Written also when the verification fails (exit code 1 below): design.json
     // and --json carry the verification's figures.
     StageOutputs(args_, report, "", &outputs);
@@ -377,6 +400,7 @@ class DesignCommand : public Command {
   std::string parameter_;
   DesignArgs design_;
   std::string near_, from_, to_, point_, schedule_, out_dir_, max_memory_;
+  MapArgs map_;
   bool quiet_ = false;
   std::ostream* progress_ = nullptr;
 };

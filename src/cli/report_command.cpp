@@ -16,6 +16,7 @@
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/cycle_runner.hpp"
 #include "bifctl/cli/design_runner.hpp"
+#include "bifctl/cli/map_runner.hpp"
 #include "bifctl/control/export.hpp"
 #include "bifctl/io/progress.hpp"
 #include "bifctl/io/report.hpp"
@@ -199,6 +200,7 @@ class ReportCommand : public Command {
         ->check(IsPositive());
     AddDesignOptions(cmd, &design_, false);
     AddCycleOptions(cmd, &cycles_);
+    AddMapOptions(cmd, &map_);
     return cmd;
   }
 
@@ -226,6 +228,7 @@ class ReportCommand : public Command {
     for (const auto& g : basin_grids_)
       basin_axes.push_back(ParseBasinAxis(info, g, true, "--basin"));
     const double sim_t = sim_t_.empty() ? 0.0 : ParseOptionValue(sim_t_, "--sim-t");
+    const std::optional<MapRequest> map_request = ParseMapArgs(info, parameter, from, to, map_);
     // The report holds everything at once: the equilibrium branches, the
     // orbits and the simulations a third of the budget each, with what the
     // page needs of them.
@@ -293,6 +296,10 @@ class ReportCommand : public Command {
                       branch_.parameter, problem.start.p[parameter], basin_t_)));
     }
 
+    std::vector<LoopMap> maps;
+    if (map_request)
+      maps.push_back(
+          ComputeLoopMap(with_design ? "open loop" : info.name, s.model, s.at, *map_request));
     bool failed = open.failed;
     if (with_design) {
       if (open.hopf.empty())
@@ -321,6 +328,12 @@ class ReportCommand : public Command {
           LawSummary(vd.design), vd.verification.closed_loop.beta2, vd.design.target_beta2,
           vd.verification.passed() ? "passed" : "FAILED");
       failed = failed || !vd.verification.passed();
+      if (map_request)
+        maps.push_back(ComputeLoopMap("closed loop", closed.model, closed.at, *map_request));
+    }
+    if (map_request) {
+      out << FormatLoopMaps(*map_request, maps);
+      doc.sections.push_back(LoopMapsSection(*map_request, maps));
     }
 
     // Written also when a branch stopped early or the design did not verify
@@ -360,6 +373,7 @@ class ReportCommand : public Command {
     if (!design_.target_amplitude.empty())
       line += " --target-amplitude " + design_.target_amplitude + " --at " + design_.at;
     for (const auto& g : basin_grids_) line += " --basin " + g;
+    if (!map_.spec.empty()) line += " --map " + map_.spec;
     return line;
   }
 
@@ -434,6 +448,7 @@ class ReportCommand : public Command {
   BranchArgs branch_;
   CycleArgs cycles_;
   DesignArgs design_;
+  MapArgs map_;
   std::string out_path_, sim_at_, sim_t_, basin_at_;
   std::vector<std::string> basin_grids_;
   double basin_t_ = 200.0;
