@@ -132,6 +132,15 @@ TEST(TomlGuard, RefusesADateFollowedByOneDigit) {
     EXPECT_NE(ErrorOf(text).find("is neither a date nor a date-time"), std::string::npos) << text;
   }
   EXPECT_NE(ErrorOf("x=1979-05-27 1\n").find("t.toml:1:3:"), std::string::npos);
+  // toml++'s test is looser than a date: ten characters besides
+  // underscores, '-' the fifth and the eighth (found by fuzzing).
+  for (const char* text : {"x=1979-05-2x 1\n", "x = 1_979-05-27 1\n", "x = [1979-05-2x 1, 2]"}) {
+    EXPECT_NE(ErrorOf(text).find("is neither a date nor a date-time"), std::string::npos) << text;
+  }
+  // Not ten such characters, or no single digit after the space: toml++
+  // reports these itself.
+  for (const char* text : {"x = 1979-05-2xy 1\n", "x = 1979-05-2x 12\n", "x = 1979-05 1\n"})
+    EXPECT_EQ(ErrorOf(text).find("is neither a date nor a date-time"), std::string::npos) << text;
   EXPECT_EQ(ErrorOf("x = 1979-05-27 07:32:00\ny = 1979-05-27\nz = 1979-05-27 # 1\n"), "");
   EXPECT_EQ(ErrorOf("1979-05-27 = 1\n"), "");  // a key is not a value
 }

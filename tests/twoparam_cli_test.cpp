@@ -150,6 +150,33 @@ TEST(TwoParameterCli, DesignAndReportMapOpenAndClosedLoopSideBySide) {
       << same.output;
 }
 
+// --lpc: at the GH point the cycles module takes over; the fold of cycles
+// lies where l1 < 0 (l2 > 0), just below the Hopf point in alpha, 6% from
+// the normal form's prediction 0.09 from the GH point in n3
+// (FoldOfCyclesNearGH.Hp115 shows that this error vanishes linearly).
+TEST(TwoParameterCli, FoldOfCyclesFromTheGeneralisedHopfPoint) {
+  const std::string json_path = TempPath("hp115-lpc.json");
+  const auto r = RunBifctl(
+      "curve hp115 --params alpha,n3 --range alpha=0.05:0.6 --range n3=-10:5 --set alpha=0.05 "
+      "--lpc --lpc-offset 0.05 --json " +
+      json_path);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("Fold of cycles near GH (alpha = 0.2753014972, n3 = -1.348552864): at "
+                          "n3 = -1.2578125 the orbits of the Hopf point alpha = 0.2753014972 "
+                          "turn at alpha = 0.27491"),
+            std::string::npos)
+      << r.output;
+  const json j = json::parse(ReadFile(json_path));
+  const json& fold = j["curves"][0]["codim2_points"][0]["fold_of_cycles"];
+  ASSERT_TRUE(fold["found"].get<bool>()) << fold.dump();
+  const double mu_c = fold["hopf_point"].get<double>();
+  const double found = fold["alpha"].get<double>() - mu_c;
+  const double predicted = fold["predicted"].get<double>() - mu_c;
+  EXPECT_LT(found, 0);
+  EXPECT_NEAR(found / predicted, 1.057, 0.005);
+  EXPECT_GT(fold["period"].get<double>(), 2.5);
+}
+
 TEST(TwoParameterCli, MapOfTheBogdanovTakensNormalFormHasBothCurvesThroughTheBTPoint) {
   const std::string json_path = TempPath("bt-map.json");
   const auto r = RunBifctl("map " + SourcePath("tests/models/bogdanov_takens.toml") +

@@ -21,6 +21,7 @@
 #include "bifctl/io/twoparam_output.hpp"
 #include "bifctl/io/twoparam_report.hpp"
 #include "bifctl/model/errors.hpp"
+#include "bifctl/twoparam/generalised_hopf_cycles.hpp"
 
 namespace bifctl {
 namespace {
@@ -43,6 +44,13 @@ class CurveCommand : public Command {
                     "every fold and Hopf point)");
     cmd->add_flag("--down", down_,
                   "sweep towards decreasing first parameter (default: increasing)");
+    cmd->add_flag("--lpc", lpc_,
+                  "at each generalised Hopf point, find the fold of cycles born there (the "
+                  "orbits of a nearby Hopf point continued until they turn)");
+    cmd->add_option("--lpc-offset", lpc_offset_,
+                    "distance from the GH point in the second parameter of that Hopf point "
+                    "(default: 2% of the curve's extent)")
+        ->check(IsNonNegative());
     AddQuietOption(cmd, &quiet_);
     AddReportOption(cmd, &report_path_);
     return cmd;
@@ -145,6 +153,46 @@ class CurveCommand : public Command {
     json curve_json = json::array();
     for (size_t k = 0; k < curves.size(); ++k)
       curve_json.push_back(ToJson(info, curves[k], labels[k]));
+    if (lpc_) {
+      // The fold of cycles at every GH point (codim2 order as in the JSON).
+      FoldOfCyclesOptions fold_options;
+      fold_options.offset = lpc_offset_;
+      fold_options.cycles.keep_orbits = false;
+      for (size_t k = 0; k < curves.size(); ++k) {
+        for (size_t m = 0; m < curves[k].codim2.size(); ++m) {
+          const CodimTwoPoint& gh = curves[k].codim2[m];
+          if (gh.type != CodimTwoType::kGeneralisedHopf || !gh.located) continue;
+          const CurveSample& at = curves[k].points[gh.index];
+          json& entry = curve_json[k]["codim2_points"][m]["fold_of_cycles"];
+          try {
+            const FoldOfCyclesNearGH f =
+                FindFoldOfCyclesNearGeneralisedHopf(s.model, curves[k], gh, fold_options);
+            entry = {{second, f.second},
+                     {"hopf_point", f.mu_c},
+                     {"predicted", f.predicted},
+                     {"found", f.found}};
+            if (f.found) {
+              entry[first] = f.first;
+              entry["period"] = f.period;
+              out << fmt::format(
+                  "\nFold of cycles near GH ({} = {:.10g}, {} = {:.10g}): at {} = {:.10g} the "
+                  "orbits of the Hopf point {} = {:.10g} turn at {} = {:.10g} (period {:.8g}); "
+                  "the normal form predicts {:.10g}\n",
+                  first, at.first, second, at.second, second, f.second, first, f.mu_c, first,
+                  f.first, f.period, f.predicted);
+            } else {
+              entry["note"] = f.note;
+              out << fmt::format("\nFold of cycles near GH ({} = {:.10g}): {}\n", second, at.second,
+                                 f.note);
+            }
+          } catch (const NumericalError& e) {
+            entry = {{"found", false}, {"note", e.what()}};
+            out << fmt::format("\nFold of cycles near GH ({} = {:.10g}): {}\n", second, at.second,
+                               e.what());
+          }
+        }
+      }
+    }
     const json j = {{"format", "bifctl-curves"},
                     {"version", 1},
                     {"model", ToJson(info)},
@@ -181,6 +229,8 @@ class CurveCommand : public Command {
   std::string report_path_;
   bool quiet_ = false;
   bool down_ = false;
+  bool lpc_ = false;
+  double lpc_offset_ = 0.0;
 };
 
 }  // namespace

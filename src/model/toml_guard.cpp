@@ -148,21 +148,29 @@ class Scanner {
   // A value that starts at byte i with a date, a space and one digit
   // ("1979-05-27 1"): toml++ 3.3.0 takes the space for the separator of a
   // date-time and asserts that a character follows the digit (found by
-  // fuzzing). Its test is looser than a date: ten digits or '-' with '-' at
-  // 4 and 7.
+  // fuzzing). Its test is looser than a date: a token that starts with a
+  // digit and has ten characters besides underscores, '-' the fifth and the
+  // eighth ("1979-05-2x", "1_979-05-27" too, found by fuzzing). Any such
+  // token followed by a space and one digit is invalid TOML, so all of them
+  // are refused.
   void DateThenDigit(size_t i) const {
-    if (i + 12 > text_.size()) return;
-    for (size_t k = 0; k < 10; ++k) {
-      const char d = text_[i + k];
-      const bool dash = k == 4 || k == 7;
-      if (dash ? d != '-' : !((d >= '0' && d <= '9') || (k > 0 && d == '-'))) return;
+    if (i >= text_.size() || text_[i] < '0' || text_[i] > '9') return;
+    const std::string_view terminators = " \t\r\n,]}#";
+    std::string chars;
+    size_t k = i;
+    for (; k < text_.size() && terminators.find(text_[k]) == std::string_view::npos; ++k) {
+      if (text_[k] != '_') chars += text_[k];
+      if (chars.size() > 10) return;
     }
-    if (text_[i + 10] != ' ' || text_[i + 11] < '0' || text_[i + 11] > '9') return;
-    const char after = i + 12 < text_.size() ? text_[i + 12] : '\n';
-    if (std::string_view(" \t\r\n,]}#").find(after) == std::string_view::npos) return;
+    if (chars.size() != 10 || chars[4] != '-' || chars[7] != '-') return;
+    if (k + 1 >= text_.size() || text_[k] != ' ' || text_[k + 1] < '0' || text_[k + 1] > '9')
+      return;
+    // At the end of the text toml++ reads no further, but the value is just
+    // as invalid.
+    if (k + 2 < text_.size() && terminators.find(text_[k + 2]) == std::string_view::npos) return;
     Fail(i, fmt::format("'{}' is neither a date nor a date-time (a time is HH:MM:SS, as in "
                         "1979-05-27 07:32:00)",
-                        text_.substr(i, 12)));
+                        text_.substr(i, k + 2 - i)));
   }
 
   // A table header [name] or [[name]] opens at byte i (at the start of a
