@@ -58,6 +58,15 @@ TEST(TomlGuard, AQuoteInsideABareValueOpensNoString) {
                       "outside a string or comment"),
             std::string::npos);
   EXPECT_NE(ErrorOf("a = 1.\"\xce\xb9\"\n").find("t.toml:1:8:"), std::string::npos);
+  // Nor does a bracket inside one: toml++ reads -!_""_"['... up to a value
+  // terminator (found by fuzzing: the scan had taken the quote after the
+  // '[' for a string).
+  EXPECT_NE(ErrorOf("l= [-!_\"\"_\"['\xef\xbb\xbb_\"'")
+                .find("t.toml:1:14: error: character '\xef\xbb\xbb' outside a string or comment"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("a = 1{'\xce\xb9'}\n").find("t.toml:1:8:"), std::string::npos);
+  // A terminator ends the token: strings after it are strings.
+  EXPECT_EQ(ErrorOf("a = [1,'\xce\xb9', 2 ,\"\xce\xb9\"]\nb = {c = 1, d = '\xce\xb9'}\n"), "");
   // Quotes that open strings: values, array items, quoted and dotted keys.
   EXPECT_EQ(
       ErrorOf(

@@ -12,6 +12,20 @@ namespace bifctl {
 
 namespace {
 
+// toml++'s is_value_terminator, for ASCII (the scan refuses the rest
+// outside strings).
+bool IsValueTerminator(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ']' || c == '}' || c == ',' ||
+         c == '#';
+}
+
+// The first character of a value that toml++ reads as one bare token
+// (anything but a string, an array, an inline table or a terminator).
+bool StartsValueToken(char c) {
+  return static_cast<unsigned char>(c) > 0x20 && static_cast<unsigned char>(c) < 0x7F &&
+         !IsValueTerminator(c) && c != '"' && c != '\'' && c != '[' && c != '{' && c != '=';
+}
+
 bool IsBareKeyCharacter(char c) {
   return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
          c == '-';
@@ -46,6 +60,26 @@ class Scanner {
         if (!(c == '[' && line_start_)) line_start_ = false;
       }
       if (c == '=') in_key_ = false;
+      if (in_value_) {
+        // Inside a bare value token (a number, date, boolean or garbage)
+        // toml++ reads every character up to a value terminator as part of
+        // it: quotes and brackets there open nothing, and a non-ASCII
+        // character is one it asks whether it is whitespace (found by
+        // fuzzing: 'l= [-!_""_"['\u{FEFB}' reached the unreachable branch).
+        if (IsValueTerminator(c)) {
+          in_value_ = false;
+        } else {
+          if (static_cast<unsigned char>(c) >= 0x80) NonAscii(i);
+          ++i;
+          continue;
+        }
+      }
+      if (!in_key_ && StartsValueToken(c)) {
+        DateThenDigit(i);
+        in_value_ = true;
+        ++i;
+        continue;
+      }
       if (c == '#') {
         i = Comment(i);
       } else if ((c == '"' || c == '\'') && OpensString(i)) {
@@ -59,7 +93,6 @@ class Scanner {
       } else if (static_cast<unsigned char>(c) >= 0x80) {
         NonAscii(i);
       } else if (IsBareKeyCharacter(c)) {
-        if (!in_key_ && !in_part_) DateThenDigit(i);
         if (!in_part_) StartPart(i);
         in_part_ = true;
         ++i;
@@ -322,6 +355,7 @@ class Scanner {
   bool in_part_ = false;
   bool line_start_ = true;  // only whitespace (or nothing) since the line began
   bool in_key_ = true;      // where a key is read (not a value)
+  bool in_value_ = false;   // inside a bare value token
 };
 
 }  // namespace
