@@ -254,6 +254,49 @@ TEST(TwoParameter, Hp115GeneralisedHopfPointInAlphaAndN3) {
   }
 }
 
+// HP115 in (alpha, V): every point of the Hopf curve is the Hopf point that
+// the one-parameter refinement finds at its V, with the same omega and beta2;
+// and the curve passes through the critical angles of attack that
+// docs/design.md's scheduled design prints (V = 60 .. 80).
+TEST(TwoParameter, Hp115HopfCurveInAlphaAndAirspeedAgreesWithOneParameterResults) {
+  auto model = LoadModel("hp115");
+  const int alpha = model->info().ParameterIndex("alpha");
+  const int speed = model->info().ParameterIndex("V");
+  const HopfNormalForm h =
+      ComputeHopfNormalForm(*model, DefaultsWith(*model, "alpha", 0.275), alpha);
+  const TwoParameterCurve c =
+      ContinueHopfCurve(model, h, {alpha, speed}, Box(0.1, 0.6, 55, 85, 0.5));
+  ASSERT_GT(c.points.size(), 20u);
+  int checked = 0;
+  for (size_t k = 0; k < c.points.size(); k += 5) {
+    const CurveSample& p = c.points[k];
+    ASSERT_TRUE(p.hopf.has_value());
+    OperatingPoint guess = p.point;
+    guess.p[alpha] += 0.002;  // refined from beside the point
+    const HopfNormalForm one = ComputeHopfNormalForm(*model, guess, alpha);
+    EXPECT_NEAR(one.mu_c, p.first, 1e-10) << p.second;
+    EXPECT_NEAR(one.omega, p.hopf->omega, 1e-9) << p.second;
+    EXPECT_NEAR(one.beta2, p.hopf->beta2, 1e-8 * (1 + std::abs(one.beta2))) << p.second;
+    ++checked;
+  }
+  EXPECT_GT(checked, 4);
+  // alpha_c at V = 60, 70, 80 (docs/design.md, --schedule V=60:80:5):
+  // between the two curve points that bracket V, to the curve's resolution.
+  const std::pair<double, double> scheduled[] = {
+      {60, 0.4029579088}, {70, 0.2853786423}, {80, 0.2212674816}};
+  for (const auto& [v, alpha_c] : scheduled) {
+    bool bracketed = false;
+    for (size_t k = 0; k + 1 < c.points.size(); ++k) {
+      const CurveSample &a = c.points[k], &b = c.points[k + 1];
+      if ((a.second - v) * (b.second - v) > 0) continue;
+      bracketed = true;
+      EXPECT_GE(alpha_c, std::min(a.first, b.first) - 1e-12) << v;
+      EXPECT_LE(alpha_c, std::max(a.first, b.first) + 1e-12) << v;
+    }
+    EXPECT_TRUE(bracketed) << v;
+  }
+}
+
 // The Bautin normal form at its generalised Hopf point: l2 = 4 d exactly
 // (x = Re z, y = Im z, |q| = 1); and the same for z' = (mu + i) z + i e
 // |z|^2 z + d |z|^4 z (G21 = 4 i e: purely imaginary, which enters h21 and
