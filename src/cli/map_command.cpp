@@ -60,9 +60,10 @@ class MapCommand : public Command {
     const std::string& second = info.parameters[setup.parameters.second].name;
     out << fmt::format(
         "Model {}\n\nStability boundary in ({}, {}) over {} .. {} x {} .. {}: {} sweeps, {} "
-        "curves\n",
+        "curve{}\n",
         info.name, first, second, options.curves.first_min, options.curves.first_max,
-        options.curves.second_min, options.curves.second_max, map.sweeps.size(), map.curves.size());
+        options.curves.second_min, options.curves.second_max, map.sweeps.size(), map.curves.size(),
+        map.curves.size() == 1 ? "" : "s");
     std::vector<std::string> labels;
     for (size_t k = 0; k < map.curves.size(); ++k) {
       labels.push_back(fmt::format("{} curve {}", ToString(map.curves[k].kind), k + 1));
