@@ -34,7 +34,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int kTimeoutSeconds = 10;
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+// Three times as long under the sanitizers, which run the same code about
+// as much slower.
+constexpr int kTimeoutSeconds = kSanitized ? 30 : 10;
 constexpr rlim_t kAddressSpace = rlim_t{1} << 30;
 
 // A generated case: its files (name -> contents), arguments and expectation,
@@ -334,8 +341,12 @@ Outcome RunBifctl(const std::vector<std::string>& args, const fs::path& director
     const int null = open("/dev/null", O_RDONLY);
     dup2(null, 0);
     if (chdir(directory.c_str()) != 0) _exit(126);
-    const rlimit memory{kAddressSpace, kAddressSpace};
-    setrlimit(RLIMIT_AS, &memory);
+    // Under AddressSanitizer the limit stays off: its shadow memory takes
+    // terabytes of address space. The release build's run checks it.
+    if (!kSanitized) {
+      const rlimit memory{kAddressSpace, kAddressSpace};
+      setrlimit(RLIMIT_AS, &memory);
+    }
     const rlimit no_core{0, 0};  // a crash must not leave a core file behind
     setrlimit(RLIMIT_CORE, &no_core);
     std::vector<char*> argv = {const_cast<char*>(BIFCTL_BINARY)};
