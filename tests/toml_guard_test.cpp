@@ -154,6 +154,25 @@ TEST(TomlGuard, RefusesADateFollowedByOneDigit) {
   EXPECT_EQ(ErrorOf("1979-05-27 = 1\n"), "");  // a key is not a value
 }
 
+TEST(TomlGuard, DatesAndTimesFollowTheGrammarOfToml) {
+  // toml++ 3.3.0 asserts in parse_time on this one (found by fuzzing).
+  EXPECT_NE(ErrorOf("Z=1979-05-27taneQ:9-")
+                .find("t.toml:1:3: error: '1979-05-27taneQ:9-' is "
+                      "neither a date nor a time"),
+            std::string::npos);
+  for (const char* text : {"a = 1979-05-27T07:32\n", "a = 07:32\n", "a = 1979-5-27\n",
+                           "a = 1979-05-27T07:32:00+7:00\n", "a = 1979-05-27 07:32:00.\n",
+                           "a = 07:32:00Z\n", "a = [12:00:00x]\n", "a = 1979-05-27x\n"})
+    EXPECT_NE(ErrorOf(text).find("is neither a date nor a time"), std::string::npos) << text;
+  // Every form TOML 1.0 has.
+  EXPECT_EQ(ErrorOf("a = 1979-05-27T07:32:00Z\nb = 1979-05-27T00:32:00-07:00\n"
+                    "c = 1979-05-27T00:32:00.999999+07:00\nd = 1979-05-27 07:32:00\n"
+                    "e = 1979-05-27t07:32:00z\nf = 1979-05-27T07:32:00\ng = 1979-05-27\n"
+                    "h = 07:32:00\ni = 00:32:00.999999\nj = [1979-05-27, 07:32:00]\n"
+                    "k = {l = 1979-05-27 07:32:00} # 12:00\nm = -1e-5\nn = 1_000\n"),
+            "");
+}
+
 TEST(TomlGuard, RefusesNonAsciiWhereTomlppAsksIfItIsWhitespace) {
   // After a backslash in a multi-line basic string toml++ 3.3.0 asks whether
   // the next character is whitespace (its unreachable branch for many

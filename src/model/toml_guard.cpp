@@ -76,6 +76,7 @@ class Scanner {
       }
       if (!in_key_ && StartsValueToken(c)) {
         DateThenDigit(i);
+        DateOrTime(i);
         in_value_ = true;
         ++i;
         continue;
@@ -204,6 +205,68 @@ class Scanner {
     Fail(i, fmt::format("'{}' is neither a date nor a date-time (a time is HH:MM:SS, as in "
                         "1979-05-27 07:32:00)",
                         text_.substr(i, k + 2 - i)));
+  }
+
+  // A value token at byte i that toml++ reads as a date or a time (four
+  // digits and a '-', or a ':' in it) must be one, in the grammar of TOML
+  // 1.0: toml++ 3.3.0 asserts on malformed ones ("1979-05-27taneQ:9-" in
+  // parse_time, found by fuzzing). Valid dates and times pass unchanged.
+  void DateOrTime(size_t i) const {
+    const std::string_view terminators = " \t\r\n,]}#";
+    auto token_end = [&](size_t from) {
+      size_t k = from;
+      while (k < text_.size() && terminators.find(text_[k]) == std::string_view::npos) ++k;
+      return k;
+    };
+    const size_t end = token_end(i);
+    const std::string_view token(text_.data() + i, end - i);
+    auto digits = [](std::string_view t, size_t at, size_t n) {
+      if (at + n > t.size()) return false;
+      for (size_t k = at; k < at + n; ++k)
+        if (t[k] < '0' || t[k] > '9') return false;
+      return true;
+    };
+    // HH:MM:SS[.frac][offset] from `at` to the end of `t`.
+    auto time = [&](std::string_view t, size_t at, bool offset_allowed) {
+      if (!digits(t, at, 2) || t.size() < at + 8 || t[at + 2] != ':' || !digits(t, at + 3, 2) ||
+          t[at + 5] != ':' || !digits(t, at + 6, 2))
+        return false;
+      size_t k = at + 8;
+      if (k < t.size() && t[k] == '.') {
+        const size_t first = ++k;
+        while (k < t.size() && t[k] >= '0' && t[k] <= '9') ++k;
+        if (k == first) return false;
+      }
+      if (k == t.size()) return true;
+      if (!offset_allowed) return false;
+      if ((t[k] == 'Z' || t[k] == 'z') && k + 1 == t.size()) return true;
+      return (t[k] == '+' || t[k] == '-') && t.size() == k + 6 && digits(t, k + 1, 2) &&
+             t[k + 3] == ':' && digits(t, k + 4, 2);
+    };
+    const bool date_like = digits(token, 0, 4) && token.size() > 4 && token[4] == '-';
+    if (!date_like && token.find(':') == std::string_view::npos) return;
+    bool valid;
+    size_t shown_end = end;
+    if (!date_like) {
+      valid = time(token, 0, false);  // a local time
+    } else if (token.size() < 10 || !digits(token, 5, 2) || token[7] != '-' ||
+               !digits(token, 8, 2)) {
+      valid = false;
+    } else if (token.size() == 10) {
+      // A date, or a date-time with a space before its time.
+      valid = true;
+      if (end + 1 < text_.size() && text_[end] == ' ' && text_[end + 1] >= '0' &&
+          text_[end + 1] <= '9') {
+        shown_end = token_end(end + 1);
+        valid = time(std::string_view(text_.data() + end + 1, shown_end - end - 1), 0, true);
+      }
+    } else {
+      valid = (token[10] == 'T' || token[10] == 't') && time(token, 11, true);
+    }
+    if (!valid)
+      Fail(i, fmt::format("'{}' is neither a date nor a time (TOML writes 1979-05-27, "
+                          "07:32:00, 1979-05-27T07:32:00.999-07:00)",
+                          text_.substr(i, std::min<size_t>(shown_end - i, 40))));
   }
 
   // A table header [name] or [[name]] opens at byte i (at the start of a
