@@ -50,7 +50,7 @@ for target in model_file aircraft_file expression; do
   echo "== $target: $seconds s"
   log="$probe/$target.log"
   status=0
-  "$build/${target}_fuzzer" -max_total_time="$seconds" -timeout=10 -max_len=8192 \
+  "$build/${target}_fuzzer" -seed=1 -max_total_time="$seconds" -timeout=10 -max_len=8192 \
     -artifact_prefix="$build/" -dict="$dict" -print_final_stats=1 "$corpus" "${seeds[@]}" \
     >"$log" 2>&1 || status=$?
   grep -E "^(stat::number_of_executed_units|stat::peak_rss_mb)|ERROR|SUMMARY|Test unit written" \
