@@ -22,19 +22,24 @@ const CodimTwoPoint* FirstGh(const TwoParameterCurve& c) {
   return nullptr;
 }
 
-// z' = (mu + i) z + c |z|^2 z + d |z|^4 z: r' = r (mu + c r^2 + d r^4), so
-// the orbits fold where c + 2 d r^2 = 0, at mu = c^2 / (4 d), with period
-// 2 pi (the phase turns at rate 1).
-TEST(FoldOfCyclesNearGH, BautinNormalFormInClosedForm) {
-  auto model = TextModel::LoadFile(testing::SourcePath("tests/models/bautin.toml"));
-  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "c", -0.5), 0);
+// mu and c in [-1, 1], steps of at most 0.02.
+TwoParameterOptions UnitBox() {
   TwoParameterOptions o;
   o.first_min = -1;
   o.first_max = 1;
   o.second_min = -1;
   o.second_max = 1;
   o.curve.max_step = 0.02;
-  const TwoParameterCurve curve = ContinueHopfCurve(model, h, {0, 1}, o);
+  return o;
+}
+
+// z' = (mu + i) z + c |z|^2 z + d |z|^4 z: r' = r (mu + c r^2 + d r^4), so
+// the orbits fold where c + 2 d r^2 = 0, at mu = c^2 / (4 d), with period
+// 2 pi (the phase turns at rate 1).
+TEST(FoldOfCyclesNearGH, BautinNormalFormInClosedForm) {
+  auto model = TextModel::LoadFile(testing::SourcePath("tests/models/bautin.toml"));
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "c", -0.5), 0);
+  const TwoParameterCurve curve = ContinueHopfCurve(model, h, {0, 1}, UnitBox());
   const CodimTwoPoint* gh = FirstGh(curve);
   ASSERT_NE(gh, nullptr);
   FoldOfCyclesOptions options;
@@ -63,13 +68,7 @@ TEST(FoldOfCyclesNearGH, OnlyWhereL1OpposesL2) {
   OperatingPoint at = DefaultsWith(*model, "c", 0.5);
   at.p[model->info().ParameterIndex("d")] = 0.5;
   const HopfNormalForm h = ComputeHopfNormalForm(*model, at, 0);
-  TwoParameterOptions o;
-  o.first_min = -1;
-  o.first_max = 1;
-  o.second_min = -1;
-  o.second_max = 1;
-  o.curve.max_step = 0.02;
-  const TwoParameterCurve curve = ContinueHopfCurve(model, h, {0, 1}, o);
+  const TwoParameterCurve curve = ContinueHopfCurve(model, h, {0, 1}, UnitBox());
   const CodimTwoPoint* gh = FirstGh(curve);
   ASSERT_NE(gh, nullptr);
   FoldOfCyclesOptions options;
