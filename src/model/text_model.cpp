@@ -268,10 +268,9 @@ void Loader::Load(ModelSource* source, Tape* equation_tape, Tape* output_tape) {
   // States, parameters and inputs by name (a model may have tens of
   // thousands, each used many times).
   std::unordered_map<std::string, std::pair<SymbolRef::Kind, int>> symbol_index;
-  for (const auto& [symbols, kind] :
-       {std::pair{&info->states, SymbolRef::Kind::kState},
-        std::pair{&info->parameters, SymbolRef::Kind::kParameter},
-        std::pair{&info->inputs, SymbolRef::Kind::kInput}}) {
+  for (const auto& [symbols, kind] : {std::pair{&info->states, SymbolRef::Kind::kState},
+                                      std::pair{&info->parameters, SymbolRef::Kind::kParameter},
+                                      std::pair{&info->inputs, SymbolRef::Kind::kInput}}) {
     for (size_t i = 0; i < symbols->size(); ++i) {
       symbol_index.emplace((*symbols)[i].name, std::pair{kind, static_cast<int>(i)});
     }
