@@ -138,10 +138,20 @@ set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
 # fmt and toml++ are used as header-only libraries (Debian ships them as
 # shared libraries only), so that the executable can be linked statically.
-target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt-header-only
-                      nlohmann_json::nlohmann_json
-                      PRIVATE CLI11::CLI11 Boost::headers)
-target_compile_definitions(bifctl_lib PRIVATE TOML_HEADER_ONLY=1)
+# The sanitized build links dynamically anyway: there fmt comes from its
+# shared library and toml++ is compiled once (cmake/toml_implementation.cpp),
+# as in fuzz/, instead of in every file that includes them.
+if(BIFCTL_SANITIZE)
+  target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                        PRIVATE CLI11::CLI11 Boost::headers)
+  target_sources(bifctl_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmake/toml_implementation.cpp)
+  target_compile_definitions(bifctl_lib PUBLIC TOML_HEADER_ONLY=0)
+else()
+  target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt-header-only
+                        nlohmann_json::nlohmann_json
+                        PRIVATE CLI11::CLI11 Boost::headers)
+  target_compile_definitions(bifctl_lib PRIVATE TOML_HEADER_ONLY=1)
+endif()
 target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
 # For the tests and benchmarks (they find the model files by it); INTERFACE,
 # so that the library's own objects do not depend on where the tree is.

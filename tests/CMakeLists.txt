@@ -5,6 +5,12 @@ foreach(test_source ${BIFCTL_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   add_executable(${test_name} ${test_source})
   target_link_libraries(${test_name} PRIVATE bifctl_lib GTest::gtest_main)
+  # Under the sanitizers the library is optimised (-O1) and the tests'
+  # own code is not: it is glue, and optimising instrumented code is most
+  # of the time of that build.
+  if(BIFCTL_SANITIZE)
+    target_compile_options(${test_name} PRIVATE -O0)
+  endif()
   target_compile_definitions(${test_name} PRIVATE
     BIFCTL_BINARY="$<TARGET_FILE:bifctl>")
   add_dependencies(${test_name} bifctl)
