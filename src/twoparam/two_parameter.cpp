@@ -142,6 +142,16 @@ bool IsPoleOfL1(const Halves& halves, int index) {
   return !zero;
 }
 
+// A test function that changes sign over a step without vanishing (through
+// a pole): a note, not a point.
+std::string PoleNote(const TwoParameterCurve& curve, CodimTwoType type, const OperatingPoint& where,
+                     ParameterPair parameters, const std::string& why) {
+  return fmt::format(
+      "the {} test function changes sign near {} = {:.10g}, {} = {:.10g} without vanishing: {}",
+      ToString(type), curve.first_name, where.p[parameters.first], curve.second_name,
+      where.p[parameters.second], why);
+}
+
 CodimTwoPoint MakeCodimTwo(CodimTwoType type, int index, const CurvePoint& p) {
   CodimTwoPoint c;
   c.type = type;
@@ -206,11 +216,7 @@ TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
     // A test function through a pole (the cusp coefficient where a null
     // vector turns, say) marks no point.
     if (p.not_a_zero) {
-      const OperatingPoint where = packer.Unpack(p.z);
-      curve.notes.push_back(fmt::format(
-          "the {} test function changes sign near {} = {:.10g}, {} = {:.10g} without vanishing: {}",
-          ToString(type), curve.first_name, where.p[parameters.first], curve.second_name,
-          where.p[parameters.second], p.note));
+      curve.notes.push_back(PoleNote(curve, type, packer.Unpack(p.z), parameters, p.note));
       continue;
     }
     const OperatingPoint& point = curve.points[index].point;
@@ -300,11 +306,7 @@ TwoParameterCurve HopfCurveFrom(ModelPtr model, const OperatingPoint& at, double
     // l1 changes sign through a pole at a zero-Hopf point (where the normal
     // form has none): no generalised Hopf point there.
     if (p.not_a_zero) {
-      const OperatingPoint where = packer.Unpack(p.z);
-      curve.notes.push_back(fmt::format(
-          "the {} test function changes sign near {} = {:.10g}, {} = {:.10g} without vanishing: {}",
-          ToString(type), curve.first_name, where.p[parameters.first], curve.second_name,
-          where.p[parameters.second], p.note));
+      curve.notes.push_back(PoleNote(curve, type, packer.Unpack(p.z), parameters, p.note));
       continue;
     }
     const CurveSample& sample = curve.points[index];
