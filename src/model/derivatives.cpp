@@ -187,6 +187,28 @@ Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at, const Eigen::V
   return Derivative(model, at, Direction::State(a), Direction::State(b), Direction::State(c)) / 6.0;
 }
 
+Eigen::VectorXcd StateForms::B(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const {
+  return Derivative(model_, at_, Direction::State(a), Direction::State(b));
+}
+
+Eigen::VectorXcd StateForms::C(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                               const Eigen::VectorXcd& c) const {
+  return Derivative(model_, at_, Direction::State(a), Direction::State(b), Direction::State(c));
+}
+
+Eigen::VectorXcd StateForms::D(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                               const Eigen::VectorXcd& c, const Eigen::VectorXcd& d) const {
+  return Derivative(model_, at_, Direction::State(a), Direction::State(b), Direction::State(c),
+                    Direction::State(d));
+}
+
+Eigen::VectorXcd StateForms::E(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                               const Eigen::VectorXcd& c, const Eigen::VectorXcd& d,
+                               const Eigen::VectorXcd& e) const {
+  return Derivative(model_, at_, Direction::State(a), Direction::State(b), Direction::State(c),
+                    Direction::State(d), Direction::State(e));
+}
+
 Eigen::MatrixXd JacobianDerivative(const Model& model, const OperatingPoint& at,
                                    const Eigen::VectorXd& tx, const Eigen::VectorXd& tp) {
   const int n = static_cast<int>(at.x.size());

@@ -205,21 +205,16 @@ GeneralisedHopfNormalForm ComputeGeneralisedHopfNormalForm(const Model& model,
   const Eigen::VectorXcd left = s.left.row(k).transpose();
   const Complex lq = (left.array() * g.q.array()).sum();
   g.p = (left / lq).conjugate();
-  auto dir = [](const Eigen::VectorXcd& v) { return Direction::State(v); };
-  auto B = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
-    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b)));
-  };
+  const StateForms forms(model, at);
+  auto B = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) { return forms.B(a, b); };
   auto C = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
-    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c)));
+    return forms.C(a, b, c);
   };
   auto D = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
-               const Eigen::VectorXcd& d) {
-    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c), dir(d)));
-  };
+               const Eigen::VectorXcd& d) { return forms.D(a, b, c, d); };
   auto E = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
-               const Eigen::VectorXcd& d, const Eigen::VectorXcd& e) {
-    return Eigen::VectorXcd(Derivative(model, at, dir(a), dir(b), dir(c), dir(d), dir(e)));
-  };
+               const Eigen::VectorXcd& d,
+               const Eigen::VectorXcd& e) { return forms.E(a, b, c, d, e); };
   auto inner = [&](const Eigen::VectorXcd& v) { return g.p.dot(v); };  // conj(p)^T v
   const Eigen::MatrixXcd A = J.cast<Complex>();
   const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(n, n);

@@ -10,6 +10,7 @@
 #include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/twoparam/hopf_curve.hpp"
+#include "bifctl/twoparam/hopf_interactions.hpp"
 
 namespace bifctl {
 
@@ -162,6 +163,65 @@ CodimTwoPoint MakeCodimTwo(CodimTwoType type, int index, const CurvePoint& p) {
   return c;
 }
 
+// The normal-form coefficients of the located point `c` at `point`
+// (codim2.hpp, hopf_interactions.hpp); where they are not defined or not
+// finite, a note that says why instead.
+void AddNormalForm(const Model& model, const OperatingPoint& point, CodimTwoPoint* c) {
+  std::vector<std::pair<std::string, double>> k;
+  std::string degenerate;
+  try {
+    switch (c->type) {
+      case CodimTwoType::kCusp:
+        k = {{"c", ComputeCuspNormalForm(model, point).c}};
+        break;
+      case CodimTwoType::kBogdanovTakens: {
+        const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(model, point);
+        k = {{"a", bt.a}, {"b", bt.b}};
+        break;
+      }
+      case CodimTwoType::kGeneralisedHopf: {
+        const GeneralisedHopfNormalForm gh = ComputeGeneralisedHopfNormalForm(model, point);
+        k = {{"l1", gh.l1}, {"l2", gh.l2}};
+        break;
+      }
+      case CodimTwoType::kZeroHopf: {
+        const ZeroHopfNormalForm z = ComputeZeroHopfNormalForm(model, point);
+        k = {{"omega", z.omega}, {"b", z.b}, {"c", z.c}, {"s", static_cast<double>(z.s)}};
+        if (z.s == 0)
+          degenerate = "b c = 0: a degenerate zero-Hopf point (theta and E not defined)";
+        else
+          k.insert(k.end(), {{"theta", z.theta}, {"E", z.E}});
+        break;
+      }
+      case CodimTwoType::kDoubleHopf: {
+        const DoubleHopfNormalForm h = ComputeDoubleHopfNormalForm(model, point);
+        k = {{"omega1", h.omega1}, {"omega2", h.omega2}, {"p11", h.p11},
+             {"p12", h.p12},       {"p21", h.p21},       {"p22", h.p22}};
+        if (h.p11 == 0.0 || h.p22 == 0.0)
+          degenerate = "p11 p22 = 0: a degenerate double-Hopf point (theta, delta not defined)";
+        else
+          k.insert(k.end(), {{"theta", h.theta}, {"delta", h.delta}});
+        if (h.resonance == 3)
+          degenerate = fmt::format(
+              "omega1 : omega2 = {:.6g}, near the strong resonance 3:1: the cubic normal form "
+              "misses its resonant terms",
+              h.omega1 / h.omega2);
+        break;
+      }
+    }
+  } catch (const NumericalError& e) {
+    c->note = fmt::format("no normal form: {}", e.what());
+    return;
+  }
+  for (const auto& [name, value] : k)
+    if (!std::isfinite(value)) {
+      c->note = fmt::format("no normal form: {} is not finite here", name);
+      return;
+    }
+  c->coefficients = std::move(k);
+  if (!degenerate.empty()) c->note = c->note.empty() ? degenerate : c->note + "; " + degenerate;
+}
+
 }  // namespace
 
 TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
@@ -230,13 +290,7 @@ TwoParameterCurve ContinueFoldCurve(ModelPtr model, const OperatingPoint& at,
       curve.codim2.push_back(std::move(c));
       continue;
     }
-    if (type == CodimTwoType::kCusp) {
-      c.coefficients.push_back({"c", ComputeCuspNormalForm(*model, point).c});
-    } else if (type == CodimTwoType::kBogdanovTakens) {
-      const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, point);
-      c.coefficients.push_back({"a", bt.a});
-      c.coefficients.push_back({"b", bt.b});
-    }
+    AddNormalForm(*model, point, &c);
     curve.codim2.push_back(std::move(c));
   }
   return curve;
@@ -320,15 +374,7 @@ TwoParameterCurve HopfCurveFrom(ModelPtr model, const OperatingPoint& at, double
       curve.codim2.push_back(std::move(c));
       continue;
     }
-    if (type == CodimTwoType::kBogdanovTakens) {
-      const BogdanovTakensNormalForm bt = ComputeBogdanovTakensNormalForm(*model, sample.point);
-      c.coefficients.push_back({"a", bt.a});
-      c.coefficients.push_back({"b", bt.b});
-    } else if (type == CodimTwoType::kGeneralisedHopf) {
-      const GeneralisedHopfNormalForm gh = ComputeGeneralisedHopfNormalForm(*model, sample.point);
-      c.coefficients.push_back({"l1", gh.l1});
-      c.coefficients.push_back({"l2", gh.l2});
-    }
+    AddNormalForm(*model, sample.point, &c);
     curve.codim2.push_back(std::move(c));
   }
   return curve;

@@ -73,6 +73,26 @@ Eigen::VectorXcd Q0(const Model& model, const OperatingPoint& at, const Eigen::V
 Eigen::VectorXcd C0(const Model& model, const OperatingPoint& at, const Eigen::VectorXcd& a,
                     const Eigen::VectorXcd& b, const Eigen::VectorXcd& c);
 
+// The multilinear forms of f in the state at one point, B = D2f, C = D3f,
+// D = D4f, E = D5f, with complex arguments: the notation of the normal-form
+// formulas (Kuznetsov, Elements of Applied Bifurcation Theory, ch. 8).
+class StateForms {
+ public:
+  StateForms(const Model& model, const OperatingPoint& at) : model_(model), at_(at) {}
+  Eigen::VectorXcd B(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) const;
+  Eigen::VectorXcd C(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                     const Eigen::VectorXcd& c) const;
+  Eigen::VectorXcd D(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                     const Eigen::VectorXcd& c, const Eigen::VectorXcd& d) const;
+  Eigen::VectorXcd E(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b,
+                     const Eigen::VectorXcd& c, const Eigen::VectorXcd& d,
+                     const Eigen::VectorXcd& e) const;
+
+ private:
+  const Model& model_;
+  const OperatingPoint& at_;
+};
+
 // d/ds f_x(x(s), p(s)) along a real direction t = (t_x, t_p): the rate of
 // change of the Jacobian along a branch. Column j is D2f[e_j, t].
 Eigen::MatrixXd JacobianDerivative(const Model& model, const OperatingPoint& at,

@@ -1,0 +1,198 @@
+#include "bifctl/twoparam/hopf_interactions.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "bifctl/linalg/spectrum.hpp"
+#include "bifctl/model/errors.hpp"
+
+namespace bifctl {
+
+namespace {
+
+using Complex = std::complex<double>;
+using Vector = Eigen::VectorXcd;
+
+// A real vector from an eigenvector of a real eigenvalue (its phase turned
+// so that its largest component is real and positive), of unit length.
+Eigen::VectorXd RealUnit(const Vector& v) {
+  Eigen::Index largest = 0;
+  v.cwiseAbs().maxCoeff(&largest);
+  const Vector turned = v * (std::abs(v[largest]) / v[largest]);
+  return turned.real().normalized();
+}
+
+// The Hopf-type pair q, p of eigenvalue k: |q| = 1, <p, q> = conj(p)^T q = 1.
+void HopfVectors(const Spectrum& s, int k, Vector* q, Vector* p) {
+  *q = s.right.col(k).normalized();
+  const Vector left = s.left.row(k).transpose();
+  *p = (left / (left.array() * q->array()).sum()).conjugate();
+}
+
+// The solution h of (shift - A) h = rhs with <p, h> = 0, where shift is an
+// eigenvalue of A with eigenvector q and rhs is in the range of shift - A:
+// the bordered system [shift - A, q; p^H, 0] is regular there.
+Vector BorderedResolvent(const Eigen::MatrixXcd& A, Complex shift, const Vector& q, const Vector& p,
+                         const Vector& rhs) {
+  const int n = static_cast<int>(A.rows());
+  Eigen::MatrixXcd K = Eigen::MatrixXcd::Zero(n + 1, n + 1);
+  K.topLeftCorner(n, n) = shift * Eigen::MatrixXcd::Identity(n, n) - A;
+  K.topRightCorner(n, 1) = q;
+  K.bottomLeftCorner(1, n) = p.adjoint();
+  Vector r = Vector::Zero(n + 1);
+  r.head(n) = rhs;
+  return K.partialPivLu().solve(r).head(n);
+}
+
+// (shift - A)^-1 rhs for a shift that is not an eigenvalue.
+Vector Resolvent(const Eigen::MatrixXcd& A, Complex shift, const Vector& rhs) {
+  const int n = static_cast<int>(A.rows());
+  return (shift * Eigen::MatrixXcd::Identity(n, n) - A).partialPivLu().solve(rhs);
+}
+
+// Indices of eigenvalues with Im > `minimum_frequency`, nearest the
+// imaginary axis first, skipping `skip`.
+std::vector<int> PairsNearestTheAxis(const Spectrum& s, double minimum_frequency, int skip) {
+  std::vector<int> pairs;
+  for (int j = 0; j < s.eigenvalues.size(); ++j)
+    if (j != skip && s.eigenvalues[j].imag() > minimum_frequency) pairs.push_back(j);
+  std::sort(pairs.begin(), pairs.end(), [&](int a, int b) {
+    return std::abs(s.eigenvalues[a].real()) < std::abs(s.eigenvalues[b].real());
+  });
+  return pairs;
+}
+
+// A ratio that is zero where the denominator is (the point is then
+// degenerate, and says so through its sign or case).
+double Ratio(double numerator, double denominator) {
+  return denominator != 0.0 ? numerator / denominator : 0.0;
+}
+
+int Sign(double v) { return (v > 0) - (v < 0); }
+
+}  // namespace
+
+ZeroHopfNormalForm ComputeZeroHopfNormalForm(const Model& model, const OperatingPoint& at) {
+  const Eigen::MatrixXd J = StateJacobian(model, at);
+  const Spectrum s = ComputeSpectrum(J);
+  const double frequency_floor = 1e-8 * s.scale;
+  int k0 = 0;
+  for (int j = 1; j < s.eigenvalues.size(); ++j)
+    if (std::abs(s.eigenvalues[j]) < std::abs(s.eigenvalues[k0])) k0 = j;
+  if (std::abs(s.eigenvalues[k0].imag()) > frequency_floor)
+    throw NumericalError("no real eigenvalue near zero: not a zero-Hopf point");
+  const std::vector<int> pairs = PairsNearestTheAxis(s, frequency_floor, k0);
+  if (pairs.empty())
+    throw NumericalError(
+        "no pair of imaginary eigenvalues beside the zero one: not a zero-Hopf "
+        "point");
+  const int k1 = pairs.front();
+  ZeroHopfNormalForm z;
+  z.omega = s.eigenvalues[k1].imag();
+  const Complex iw(0.0, z.omega);
+  z.q0 = RealUnit(s.right.col(k0));
+  z.p0 = RealUnit(s.left.row(k0).transpose());
+  z.p0 /= z.p0.dot(z.q0);
+  HopfVectors(s, k1, &z.q1, &z.p1);
+
+  const StateForms forms(model, at);
+  const Eigen::MatrixXcd A = J.cast<Complex>();
+  const Vector q0 = z.q0.cast<Complex>(), p0 = z.p0.cast<Complex>();
+  const Vector& q1 = z.q1;
+  const Vector q1b = q1.conjugate();
+  auto project0 = [&](const Vector& v) { return p0.dot(v); };  // p0^T v (p0 real)
+  auto project1 = [&](const Vector& v) { return z.p1.dot(v); };
+
+  // Second order: the coefficients and the quadratic terms of the centre
+  // manifold, h_jkl for w0^j w1^k conj(w1)^l.
+  const Vector b00 = forms.B(q0, q0), b01 = forms.B(q0, q1), b11b = forms.B(q1, q1b);
+  z.g200 = project0(b00).real();
+  z.g110 = project1(b01);
+  z.g011 = project0(b11b).real();
+  const Vector h200 = BorderedResolvent(A, 0.0, q0, p0, b00 - z.g200 * q0);
+  const Vector h110 = BorderedResolvent(A, iw, q1, z.p1, b01 - z.g110 * q1);
+  const Vector h011 = BorderedResolvent(A, 0.0, q0, p0, b11b - z.g011 * q0);
+  const Vector h020 = Resolvent(A, 2.0 * iw, forms.B(q1, q1));
+  const Vector h110b = h110.conjugate();
+
+  // Third order.
+  z.g300 = project0(forms.C(q0, q0, q0) + 3.0 * forms.B(q0, h200)).real();
+  z.g111 =
+      project0(forms.C(q0, q1, q1b) + forms.B(q0, h011) + forms.B(q1, h110b) + forms.B(q1b, h110))
+          .real();
+  z.g210 = project1(forms.C(q0, q0, q1) + forms.B(q1, h200) + 2.0 * forms.B(q0, h110));
+  z.g021 = project1(forms.C(q1, q1, q1b) + 2.0 * forms.B(q1, h011) + forms.B(q1b, h020));
+
+  // Gavrilov's normal form and its invariants.
+  z.b = z.g200 / 2.0;
+  z.c = z.g011;
+  if (z.g200 != 0.0 && z.g011 != 0.0) {
+    z.d = z.g110 - iw * z.g300 / (3.0 * z.g200);
+    z.e = (z.g210 / 2.0 +
+           z.g110 * (z.g021.real() / (2.0 * z.g011) - z.g300 / (2.0 * z.g200) +
+                     z.g111 / (2.0 * z.g011)) -
+           z.g021 * z.g200 / (4.0 * z.g011))
+              .real();
+  }
+  z.s = Sign(z.b) * Sign(z.c);
+  z.theta = Ratio(z.d.real(), z.b);
+  z.E = Ratio(z.e, z.b * z.b);
+  return z;
+}
+
+DoubleHopfNormalForm ComputeDoubleHopfNormalForm(const Model& model, const OperatingPoint& at) {
+  const Eigen::MatrixXd J = StateJacobian(model, at);
+  const Spectrum s = ComputeSpectrum(J);
+  const std::vector<int> pairs = PairsNearestTheAxis(s, 1e-8 * s.scale, -1);
+  if (pairs.size() < 2)
+    throw NumericalError("fewer than two pairs of imaginary eigenvalues: not a double-Hopf point");
+  int k1 = pairs[0], k2 = pairs[1];
+  if (s.eigenvalues[k1].imag() < s.eigenvalues[k2].imag()) std::swap(k1, k2);
+  DoubleHopfNormalForm h;
+  h.omega1 = s.eigenvalues[k1].imag();
+  h.omega2 = s.eigenvalues[k2].imag();
+  const double ratio = h.omega1 / h.omega2;
+  for (int k = 1; k <= 3; ++k)
+    if (std::abs(ratio - k) < 1e-3 * k) h.resonance = k;
+  if (h.resonance == 1 || h.resonance == 2)
+    throw NumericalError(fmt::format(
+        "the frequencies {:.8g} and {:.8g} are in 1:{} resonance: the double-Hopf normal form "
+        "is not defined there",
+        h.omega2, h.omega1, h.resonance));
+  HopfVectors(s, k1, &h.q1, &h.p1);
+  HopfVectors(s, k2, &h.q2, &h.p2);
+  const Complex iw1(0.0, h.omega1), iw2(0.0, h.omega2);
+
+  const StateForms forms(model, at);
+  const Eigen::MatrixXcd A = J.cast<Complex>();
+  const Vector &q1 = h.q1, &q2 = h.q2;
+  const Vector q1b = q1.conjugate(), q2b = q2.conjugate();
+  // The quadratic terms of the centre manifold, h_jklm for
+  // w1^j conj(w1)^k w2^l conj(w2)^m: none of these shifts is an eigenvalue.
+  const Vector h1100 = Resolvent(A, 0.0, forms.B(q1, q1b));
+  const Vector h2000 = Resolvent(A, 2.0 * iw1, forms.B(q1, q1));
+  const Vector h1010 = Resolvent(A, iw1 + iw2, forms.B(q1, q2));
+  const Vector h1001 = Resolvent(A, iw1 - iw2, forms.B(q1, q2b));
+  const Vector h0020 = Resolvent(A, 2.0 * iw2, forms.B(q2, q2));
+  const Vector h0011 = Resolvent(A, 0.0, forms.B(q2, q2b));
+  const Vector h1001b = h1001.conjugate();
+
+  h.g2100 = h.p1.dot(2.0 * forms.B(h1100, q1) + forms.B(h2000, q1b) + forms.C(q1, q1, q1b));
+  h.g1011 = h.p1.dot(forms.B(h0011, q1) + forms.B(h1001, q2) + forms.B(h1010, q2b) +
+                     forms.C(q1, q2, q2b));
+  h.g1110 = h.p2.dot(forms.B(h1001b, q1) + forms.B(h1010, q1b) + forms.B(h1100, q2) +
+                     forms.C(q1, q1b, q2));
+  h.g0021 = h.p2.dot(2.0 * forms.B(h0011, q2) + forms.B(h0020, q2b) + forms.C(q2, q2, q2b));
+  h.p11 = h.g2100.real() / 2.0;
+  h.p12 = h.g1011.real();
+  h.p21 = h.g1110.real();
+  h.p22 = h.g0021.real() / 2.0;
+  h.theta = Ratio(h.p12, h.p22);
+  h.delta = Ratio(h.p21, h.p11);
+  return h;
+}
+
+}  // namespace bifctl
