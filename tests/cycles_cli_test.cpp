@@ -58,6 +58,45 @@ TEST(CyclesCli, Hp115WingRockFromEveryHopfPoint) {
   EXPECT_EQ(header.rfind("branch,index,type,alpha,period,l2_norm,amplitude_beta", 0), 0u) << header;
 }
 
+// --switch at the branch points of cycles: HP115's two pitchforks of the
+// symmetric orbit are joined by one closed loop of asymmetric orbits,
+// computed once (the other starts say which branch holds them); in the
+// closed loop of the main report the asymmetric orbits born at alpha =
+// 0.1938 go on to the end of the range on both sides.
+TEST(CyclesCli, SwitchAtTheBranchPointsOfCycles) {
+  const std::string json = TempPath("switch.json");
+  const Result r =
+      Bifctl("cycles hp115 --param alpha --from 0.1 --to 0.6 --switch --quiet --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("the branch closed on itself"), std::string::npos) << r.output;
+  size_t skipped = 0;
+  for (size_t at = r.output.find("not computed again"); at != std::string::npos;
+       at = r.output.find("not computed again", at + 1))
+    ++skipped;
+  EXPECT_EQ(skipped, 3u) << r.output;
+  const nlohmann::json j = ReadJson(json);
+  ASSERT_EQ(j["cycle_branches"].size(), 2u);
+  const auto& loop = j["cycle_branches"][1];
+  EXPECT_EQ(loop["termination"], "closed");
+  for (const auto& p : loop["points"]) EXPECT_NE(p["type"], "LPC");
+
+  const Result closed = Bifctl(
+      "report hp115 --param alpha --from 0.05 --to 0.6 --input dCn --measure beta --terms cubic "
+      "--target-beta2 -10.22 --switch --quiet --out " +
+      TempPath("switch.html"));
+  ASSERT_EQ(closed.exit_code, 0) << closed.output;
+  for (const std::string side : {"one side", "the other side"}) {
+    const size_t at = closed.output.find(
+        "closed loop: orbits from the branch point of cycles at alpha = 0.1938125307 (period "
+        "2.5497328), " +
+        side + ": ");
+    ASSERT_NE(at, std::string::npos) << closed.output;
+    const std::string line = closed.output.substr(at, closed.output.find('\n', at) - at);
+    EXPECT_NE(line.find("reached the end of the range, alpha = 0.0499999"), std::string::npos)
+        << line;
+  }
+}
+
 TEST(CyclesCli, ContinueWithCyclesDoesBothInOneRun) {
   const std::string json = TempPath("quintic.json"), csv = TempPath("quintic_cycles.csv");
   const Result r = Bifctl("continue " + testing::SourcePath("models/hopf_quintic.toml") +

@@ -97,6 +97,7 @@ class BranchCommand : public Command {
     // Malformed cycle options are reported before anything runs.
     if (with_cycles_) {
       cycles_.max_memory = branch_.max_memory;
+      cycles_.switch_branch_points = branch_.switch_branches;
       cycles_.output_cost = kCycleOutputCosts.Of(!args_.json_path.empty(),
                                                  !cycles_.csv_path.empty(), !report_path_.empty());
       MakeCycleOptions(cycles_, info.state_count(), branch_.From(s.at.p[parameter]),

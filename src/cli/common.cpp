@@ -151,8 +151,10 @@ void AddBranchOptions(CLI::App* cmd, BranchArgs* b, bool to_required) {
       ->capture_default_str()
       ->check(IsPositive());
   cmd->add_flag("--no-detect", b->no_detect, "do not detect bifurcations");
-  cmd->add_flag("--switch", b->switch_branches,
-                "at each branch point, also continue the other branch");
+  cmd->add_flag(
+      "--switch", b->switch_branches,
+      "at each branch point (of equilibria, and of cycles where orbits are continued), also "
+      "continue the other branch");
   cmd->add_option("--every", b->every, "print every N-th point (default: about 30 rows)")
       ->check(IsCount(0, std::numeric_limits<int>::max()));
   AddMemoryOption(cmd, &b->max_memory);

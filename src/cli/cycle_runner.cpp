@@ -133,7 +133,9 @@ CycleBranch ContinueCyclesWithProgress(const Setup& s, int parameter, const Cycl
 }
 
 // Runs one branch and, with --switch-pd, the doubled branches of its PD
-// points (breadth first), appending everything to the report.
+// points, and with --switch the other branches through its branch points
+// of cycles (breadth first; the branches switched to at a BP do not switch
+// again), appending everything to the report.
 void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const CycleArgs& args,
                      CycleOptions options, CycleReport* report) {
   const ModelInfo& info = s.model->info();
@@ -141,11 +143,51 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
     CycleStart start;
     CycleOptions options;
     int depth;
+    bool from_branch_point = false;
+    Eigen::VectorXd branch_point;  // the OrbitSignature of the point it starts from
   };
-  std::vector<Pending> queue{{std::move(start), options, 0}};
+  std::vector<Pending> queue{{std::move(start), options, 0, false}};
+  struct Switched {
+    size_t index;                  // into report->branches
+    Eigen::VectorXd branch_point;  // where it started
+  };
+  std::vector<Switched> switched;
+  // The branches switched to at branch points: one that passes through
+  // another branch point already holds the branch through it, and a closed
+  // one from the same point holds its other side too. "Through": a point
+  // of the branch is nearer to it than to that point's neighbours
+  // (OrbitSignature).
+  auto passes = [](const CycleBranch& b, const Eigen::VectorXd& point) {
+    for (size_t k = 0; k < b.points.size(); ++k) {
+      const Eigen::VectorXd here = OrbitSignature(b.points[k]);
+      double step = 0;
+      if (k > 0) step = std::max(step, (here - OrbitSignature(b.points[k - 1])).norm());
+      if (k + 1 < b.points.size())
+        step = std::max(step, (here - OrbitSignature(b.points[k + 1])).norm());
+      if ((here - point).norm() <= step) return true;
+    }
+    return false;
+  };
+
   const int n = info.state_count();
   for (size_t q = 0; q < queue.size(); ++q) {
     Pending job = queue[q];
+    if (job.from_branch_point) {
+      const CycleBranch* covered = nullptr;
+      for (const Switched& k : switched) {
+        const CycleBranch& b = report->branches[k.index];
+        const bool same_start = k.branch_point == job.branch_point;
+        if (same_start ? b.termination == CycleTermination::kClosed : passes(b, job.branch_point))
+          covered = &b;
+      }
+      if (covered != nullptr) {
+        report->text += fmt::format(
+            "\nPeriodic orbits from {}: not computed again: the branch from {} goes through "
+            "this point, and this branch is part of it\n",
+            job.start.origin, covered->origin);
+        continue;
+      }
+    }
     // The branches share the budget: each gets what the earlier ones left.
     job.options.max_memory = options.max_memory.Less(report->held_bytes);
     if (!job.options.max_memory.Fits(
@@ -193,15 +235,29 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
           continue;
         }
         try {
-          queue.push_back(
-              {StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled, job.depth + 1});
+          queue.push_back({StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled,
+                           job.depth + 1, job.from_branch_point, {}});
         } catch (const NumericalError& e) {
           report->text += fmt::format("  no switch at PD {} = {:.10g}: {}\n", branch.parameter_name,
                                       branch.points[index].parameter, e.what());
         }
       }
     }
+    if (args.switch_branch_points && !job.from_branch_point) {
+      for (int index : branch.special) {
+        if (branch.points[index].type != CyclePointType::kBranchPoint) continue;
+        try {
+          for (CycleStart& other : StartsFromCycleBranchPoint(*s.model, branch, index, job.options))
+            queue.push_back({std::move(other), job.options, job.depth, true,
+                             OrbitSignature(branch.points[index])});
+        } catch (const NumericalError& e) {
+          report->text += fmt::format("  no switch at BP {} = {:.10g}: {}\n", branch.parameter_name,
+                                      branch.points[index].parameter, e.what());
+        }
+      }
+    }
     if (args.with_json) report->json.push_back(ToJson(info, branch, !args.no_orbits));
+    if (job.from_branch_point) switched.push_back({report->branches.size(), job.branch_point});
     report->branches.push_back(std::move(branch));
   }
 }

@@ -59,6 +59,7 @@ class CyclesCommand : public Command {
     // Malformed options, and a collocation system that cannot fit, are
     // reported before anything runs.
     cycles_.max_memory = branch_.max_memory;
+    cycles_.switch_branch_points = branch_.switch_branches;
     cycles_.output_cost = kCycleOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
                                                !report_path_.empty());
     MakeCycleOptions(cycles_, info.state_count(), from, to);

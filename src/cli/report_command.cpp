@@ -235,6 +235,7 @@ class ReportCommand : public Command {
     const MemoryBudget budget = MemoryBudgetFromOption(branch_.max_memory);
     branch_.output_cost = 3 * (1 + kBranchOutputCosts.Of(false, false, true)) - 1;
     cycles_.max_memory = branch_.max_memory;
+    cycles_.switch_branch_points = branch_.switch_branches;
     cycles_.output_cost = 3 * (1 + kCycleOutputCosts.Of(false, false, true)) - 1;
     if (!no_cycles_) MakeCycleOptions(cycles_, info.state_count(), from, to);
     const MemoryBudget simulation_memory =

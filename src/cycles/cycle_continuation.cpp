@@ -28,9 +28,88 @@ std::string ToString(CycleTermination t) {
       return "reached_equilibrium";
     case CycleTermination::kMemoryLimit:
       return "memory_limit";
+    case CycleTermination::kClosed:
+      return "closed";
   }
   return "";
 }
+
+namespace {
+
+// True when the newest point of `branch` has come back to its first orbit:
+// the first point is nearer than the last step covered, the branch heads
+// the way it first went, and it has gone some way round.
+bool ClosesOnItself(const CycleBranch& branch) {
+  const auto& points = branch.points;
+  if (points.size() < 8) return false;
+  const Eigen::VectorXd first = OrbitSignature(points[0]), second = OrbitSignature(points[1]);
+  const Eigen::VectorXd last = OrbitSignature(points.back());
+  const Eigen::VectorXd before = OrbitSignature(points[points.size() - 2]);
+  const double step = (last - before).norm();
+  if ((last - first).norm() > step || (last - before).dot(second - first) <= 0) return false;
+  double farthest = 0.0;
+  for (const CyclePoint& p : points)
+    farthest = std::max(farthest, (OrbitSignature(p) - first).norm());
+  return farthest > 4.0 * step;
+}
+
+// A branch that passes through a symmetry-breaking pitchfork of cycles
+// from one of its asymmetric halves onto the mirror image turns there in
+// the parameter, and a multiplier touches 1: the turn looks like a fold of
+// cycles (LPC) but is none. At a fold a multiplier crosses 1 and the
+// orbits on the two sides differ in stability; here both sides are mirror
+// images with the same multipliers. So a turn whose two sides have the
+// same number of unstable multipliers is the branch point: labelled BP
+// (or dropped beside a BP located there already), with a warning.
+void RelabelTurnsAtBranchPoints(CycleBranch* branch) {
+  auto& points = branch->points;
+  auto is_special = [&](int k) {
+    const CyclePointType t = points[k].type;
+    return t != CyclePointType::kRegular && t != CyclePointType::kStart &&
+           t != CyclePointType::kEnd;
+  };
+  // The nearest non-special point at least two points away on one side.
+  auto neighbour = [&](int from, int direction) {
+    for (int k = from + 2 * direction; k >= 0 && k < static_cast<int>(points.size());
+         k += direction)
+      if (!is_special(k)) return k;
+    return -1;
+  };
+  std::vector<int> kept;
+  for (int index : branch->special) {
+    CyclePoint& p = points[index];
+    if (p.type != CyclePointType::kFold) {
+      kept.push_back(index);
+      continue;
+    }
+    const int before = neighbour(index, -1), after = neighbour(index, +1);
+    if (before < 0 || after < 0 ||
+        points[before].multipliers.unstable_count != points[after].multipliers.unstable_count) {
+      kept.push_back(index);
+      continue;
+    }
+    bool beside_branch_point = false;
+    for (int other : branch->special)
+      if (points[other].type == CyclePointType::kBranchPoint && std::abs(other - index) <= 3 &&
+          std::abs(points[other].parameter - p.parameter) <=
+              1e-6 * std::max(1.0, std::abs(p.parameter)))
+        beside_branch_point = true;
+    branch->warnings.push_back(fmt::format(
+        "the branch turns in {} at {:.10g} where a multiplier touches 1 and the orbits on both "
+        "sides have the same stability: a branch point of cycles (the branch passes through a "
+        "pitchfork onto its mirror image), not a fold of cycles",
+        branch->parameter_name, p.parameter));
+    if (beside_branch_point) {
+      p.type = CyclePointType::kRegular;
+    } else {
+      p.type = CyclePointType::kBranchPoint;
+      kept.push_back(index);
+    }
+  }
+  branch->special = std::move(kept);
+}
+
+}  // namespace
 
 bool CycleOptions::IsValid(std::string* why) const {
   auto fail = [&](std::string text) {
@@ -104,6 +183,13 @@ void CheckCycleOptions(int state_count, const CycleOptions& options) {
         "NTST {} x NCOL {} x {} states = {:.4g} values per orbit, more than the {:.4g} that "
         "can be indexed: fewer mesh intervals",
         options.ntst, options.ncol, state_count, values, kMaxOrbitValues));
+}
+
+Eigen::VectorXd OrbitSignature(const CyclePoint& p) {
+  const int n = static_cast<int>(p.measures.minimum.size());
+  Eigen::VectorXd v(2 + 2 * n);
+  v << p.parameter, p.period(), p.measures.minimum, p.measures.maximum;
+  return v;
 }
 
 double CyclePointBytes(int state_count, int ntst, int ncol, bool with_orbit) {
@@ -203,6 +289,10 @@ struct CycleContinuation::State {
   int steps = 0;
   int steps_since_adapt = 0;
   double first_period = 0.0;
+  // Small steps near a branch point can all fail where one longer step
+  // passes it: tried once per step before the branch gives up.
+  bool jump_tried = false;
+  std::vector<double> unresolved_folds;  // where ResolvedFold warned
   bool skip_events_once = false;
   // Memory: the working storage (EstimateCycleMemory) and the points kept
   // (CyclePointBytes each, their orbits taken off when dropped).
@@ -599,13 +689,16 @@ struct CycleContinuation::State {
     const double resolution = options.newton_tolerance * std::max(1.0, std::abs(mu_fold));
     if (Sign(before) == Sign(after) && std::max(std::abs(before), std::abs(after)) > resolution)
       return true;
-    const std::string warning = fmt::format(
+    // Said once for each place (the sign of the rate may flicker there
+    // over several steps).
+    for (double warned : unresolved_folds)
+      if (std::abs(warned - mu_fold) <= 100 * resolution) return false;
+    unresolved_folds.push_back(mu_fold);
+    branch.warnings.push_back(fmt::format(
         "the parameter is stationary to within the corrector's accuracy ({:.1e}) near {} = "
         "{:.10g}: "
         "a fold of cycles there, if any, is not resolved (a smaller --cycle-tol helps)",
-        resolution, branch.parameter_name, mu_fold);
-    if (std::find(branch.warnings.begin(), branch.warnings.end(), warning) == branch.warnings.end())
-      branch.warnings.push_back(warning);
+        resolution, branch.parameter_name, mu_fold));
     return false;
   }
 
@@ -625,6 +718,7 @@ struct CycleContinuation::State {
   void Finish(CycleTermination t, std::string message) {
     branch.termination = t;
     branch.message = std::move(message);
+    RelabelTurnsAtBranchPoints(&branch);
     if (branch.points.back().type == CyclePointType::kRegular)
       branch.points.back().type = CyclePointType::kEnd;
   }
@@ -785,6 +879,11 @@ void CycleContinuation::Step() {
       }
     }
     s.step *= 0.5;
+    if (s.step < o.min_step && !s.jump_tried && s.previous_step > 0) {
+      s.jump_tried = true;
+      s.step = std::min(o.max_step, 4.0 * std::max(o.initial_step, s.previous_step));
+      continue;
+    }
     if (s.step < o.min_step) {
       s.Finish(CycleTermination::kStepTooSmall,
                fmt::format("the corrector failed even with the minimum step {} (at {} = {}, "
@@ -794,6 +893,7 @@ void CycleContinuation::Step() {
       return;
     }
   }
+  s.jump_tried = false;
   ++s.steps;
   s.steps_since_adapt = adapt ? 0 : s.steps_since_adapt + 1;
   double h = s.step;
@@ -923,6 +1023,14 @@ void CycleContinuation::Step() {
              fmt::format("the orbit shrank to an equilibrium at {} = {:.10g} (amplitude {:.3g}): "
                          "the branch ends at a Hopf point",
                          branch.parameter_name, mu, amplitude));
+    return;
+  }
+  if (ClosesOnItself(branch)) {
+    s.Finish(CycleTermination::kClosed,
+             fmt::format("the branch closed on itself: back at its first orbit ({} = {:.10g}, "
+                         "period {:.8g})",
+                         branch.parameter_name, branch.points.front().parameter,
+                         branch.points.front().period()));
     return;
   }
   // Step adaptation: the chord iteration contracts by a factor that grows

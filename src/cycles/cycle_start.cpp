@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include "bifctl/continuation/equilibrium.hpp"
 #include "bifctl/cycles/condensed_solver.hpp"
@@ -122,6 +123,101 @@ CycleStart StartFromPeriodDoubling(const Model& model, const CycleBranch& branch
       fmt::format("period doubling at {} = {:.10g} (period {:.8g} -> {:.8g})",
                   branch.parameter_name, point.parameter, point.orbit.period, doubled.period);
   return start;
+}
+
+std::vector<CycleStart> StartsFromCycleBranchPoint(const Model& model, const CycleBranch& branch,
+                                                   int point_index, const CycleOptions& options) {
+  if (point_index < 0 || point_index >= static_cast<int>(branch.points.size()))
+    throw InputError("branch point index out of range");
+  CheckCycleOptions(model.info().state_count(), options);
+  const CyclePoint& point = branch.points[point_index];
+  if (point.orbit.nodes.size() == 0)
+    throw NumericalError("the branch point kept no orbit to switch from");
+  const ModelPtr model_ptr(ModelPtr(), &model);  // non-owning, lives in this call
+  const CollocationSystem system(model_ptr, branch.base, branch.parameter, point.orbit.ncol);
+  CondensedSolver solver;
+  const CycleState y{point.orbit, point.parameter};
+  if (!system.FactorJacobian(y, &solver))
+    throw NumericalError("the Jacobian at the branch point of cycles is singular");
+  // The kernel of E + F (the multiplier 1, twice at a branch point): the
+  // two right singular vectors of least singular value.
+  const Eigen::MatrixXd pencil = solver.monodromy_left() + solver.monodromy_right();
+  const int n = static_cast<int>(pencil.cols());
+  if (n < 2) throw NumericalError("a branch point of cycles needs at least two states");
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(pencil, Eigen::ComputeFullV);
+  const Eigen::VectorXd sigma = svd.singularValues();
+  if (sigma[n - 2] > 1e-3 * std::max(1.0, sigma[0]))
+    throw NumericalError(fmt::format(
+        "no second multiplier at 1 at {} = {:.10g} (the kernel of E + F is one-dimensional: "
+        "singular values {:.3g}, {:.3g}): not a branch point of cycles",
+        branch.parameter_name, point.parameter, sigma[n - 2], sigma[n - 1]));
+  const Eigen::VectorXd v1 = svd.matrixV().col(n - 1), v2 = svd.matrixV().col(n - 2);
+  const Eigen::MatrixXd w1 = solver.HomogeneousSolution(v1, v1);
+  const Eigen::MatrixXd w2 = solver.HomogeneousSolution(v2, v2);
+  // The combination that satisfies the phase condition: the trivial
+  // solution u' does not, so this removes it.
+  const Eigen::MatrixXd phase = system.PhaseRow(point.orbit);
+  const double c1 = (phase.array() * w1.array()).sum(), c2 = (phase.array() * w2.array()).sum();
+  CycleState direction = y;
+  direction.orbit.nodes = c2 * w1 - c1 * w2;
+  direction.orbit.period = 0.0;
+  direction.parameter = 0.0;
+  // Against the branch's tangent, the secant from the point before.
+  const int before = point_index > 0 ? point_index - 1 : point_index + 1;
+  if (before < static_cast<int>(branch.points.size()) &&
+      branch.points[before].orbit.nodes.size() > 0) {
+    const CyclePoint& other = branch.points[before];
+    PeriodicOrbit neighbour = other.orbit;
+    if (neighbour.ncol != point.orbit.ncol)
+      neighbour = Remesh(neighbour, neighbour.mesh, point.orbit.ncol);
+    neighbour = Remesh(neighbour, point.orbit.mesh);
+    CycleState secant = y;
+    secant.orbit.nodes -= neighbour.nodes;
+    secant.orbit.period = 0.0;
+    secant.parameter -= other.parameter;
+    auto inner = [&](const CycleState& a, const CycleState& b) {
+      return system.InnerProduct(a.orbit, b.orbit) + a.parameter * b.parameter;
+    };
+    const double secant_norm = inner(secant, secant);
+    if (secant_norm > 0)
+      direction = Combine(direction, -inner(direction, secant) / secant_norm, secant);
+  }
+  const double norm = std::sqrt(system.InnerProduct(direction.orbit, direction.orbit) +
+                                direction.parameter * direction.parameter);
+  if (!(norm > 0) || !std::isfinite(norm))
+    throw NumericalError("the direction of the other branch is zero or not finite");
+  direction.orbit.nodes /= norm;
+  direction.parameter /= norm;
+
+  CycleState guess = y;
+  if (point.orbit.ncol != options.ncol || point.orbit.ntst() != options.ntst) {
+    PeriodicOrbit orbit = point.orbit, along = direction.orbit;
+    if (orbit.ncol != options.ncol) {
+      orbit = Remesh(orbit, orbit.mesh, options.ncol);
+      along = Remesh(along, along.mesh, options.ncol);
+    }
+    const Eigen::VectorXd mesh = EquidistributedMesh(orbit, options.ntst);
+    guess.orbit = Remesh(orbit, mesh);
+    direction.orbit = Remesh(along, mesh);
+  }
+  // The first orbit one initial step along each side, corrected on the
+  // hyperplane through it orthogonal to the direction: at the branch point
+  // itself the bordered Jacobian is singular (the kernel of the
+  // collocation Jacobian is two-dimensional), one step away it is not.
+  std::vector<CycleStart> starts;
+  for (int side : {+1, -1}) {
+    CycleStart start;
+    start.direction = direction;
+    start.direction.orbit.nodes *= side;
+    start.direction.parameter *= side;
+    start.guess = Combine(guess, options.initial_step, start.direction);
+    start.correction = CycleStart::Correction::kHyperplane;
+    start.origin = fmt::format(
+        "the branch point of cycles at {} = {:.10g} (period {:.8g}), {} side",
+        branch.parameter_name, point.parameter, point.orbit.period, side > 0 ? "one" : "the other");
+    starts.push_back(std::move(start));
+  }
+  return starts;
 }
 
 }  // namespace bifctl

@@ -27,6 +27,9 @@ struct CycleArgs {
   double max_period_ratio = 100.0;
   std::vector<std::string> user_values;
   bool switch_doubling = false;
+  // At each branch point of cycles, the other branch both ways (set from
+  // the branch options' --switch).
+  bool switch_branch_points = false;
   int max_doublings = 4;
   bool no_orbits = false;
   bool no_detect = false;
@@ -67,8 +70,9 @@ struct CycleReport {
   double held_bytes = 0.0;
 };
 
-// From each Hopf point (labels HB1.. as given), and with --switch-pd from
-// each period-doubling point found, up to --max-doublings deep.
+// From each Hopf point (labels HB1.. as given), with --switch-pd from
+// each period-doubling point found, up to --max-doublings deep, and with
+// switch_branch_points from each branch point of cycles of those branches.
 CycleReport ContinueCyclesFromHopfPoints(const Setup& setup, int parameter,
                                          const std::vector<HopfNormalForm>& hopf_points,
                                          const std::vector<std::string>& labels,

@@ -98,9 +98,10 @@ enum class CycleTermination {
   kPeriodBound,   // the period grew beyond the bound (homoclinic orbit?)
   kEquilibrium,   // the orbit shrank to a point (a Hopf point)
   kMemoryLimit,   // the branch reached CycleOptions::max_memory
+  kClosed,        // the branch came back to its first orbit (a closed loop)
 };
 // "running", "parameter_bound", "max_steps", "step_too_small",
-// "period_bound", "reached_equilibrium", "memory_limit"
+// "period_bound", "reached_equilibrium", "memory_limit", "closed"
 std::string ToString(CycleTermination t);
 
 struct CyclePoint {
@@ -115,6 +116,12 @@ struct CyclePoint {
   double period() const { return orbit.period; }
   double Amplitude(int state) const { return measures.Amplitude(state); }
 };
+
+// What identifies an orbit whatever its phase: the parameter, the period
+// and the range (minimum, maximum) of every state; a mirror image has other
+// ranges. Branches compare their points by it (closed loops, branches that
+// pass through a point).
+Eigen::VectorXd OrbitSignature(const CyclePoint& point);
 
 // The memory one point of a branch takes: the point, its share of the
 // vector's spare capacity, its measures and multipliers, and with

@@ -3,6 +3,8 @@
 // period-doubling point.
 #pragma once
 
+#include <vector>
+
 #include "bifctl/bifurcation/hopf.hpp"
 #include "bifctl/cycles/cycle_continuation.hpp"
 
@@ -29,5 +31,19 @@ CycleStart StartFromOrbit(const OperatingPoint& at, int parameter, const Periodi
 // continued as -w over the second period.
 CycleStart StartFromPeriodDoubling(const Model& model, const CycleBranch& branch, int point_index,
                                    const CycleOptions& options);
+
+// At a branch point of cycles (a nontrivial multiplier +1) of `branch`:
+// the two starts of the other branch through it, one each way. Its
+// direction is the second null vector of the collocation Jacobian, the
+// periodic solution w of the variational equation whose value at s = 0
+// spans, with f(u(0)), the kernel of E + F, combined so that w satisfies
+// the phase condition (then (w, 0, 0) is a null vector) and orthogonalised
+// against the branch's own tangent (its secant from the point before, when
+// that point kept its orbit): the corrector then cannot fall back onto the
+// branch it came from. A symmetry-breaking pitchfork gives w itself. Each
+// start is one initial step from the point along its side, corrected on the
+// hyperplane orthogonal to the direction.
+std::vector<CycleStart> StartsFromCycleBranchPoint(const Model& model, const CycleBranch& branch,
+                                                   int point_index, const CycleOptions& options);
 
 }  // namespace bifctl
