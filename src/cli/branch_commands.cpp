@@ -36,6 +36,9 @@ class BranchCommand : public Command {
     AddCommonOptions(cmd, &args_, true);
     AddBranchOptions(cmd, &branch_, !hopf_);
     AddReportOption(cmd, &report_path_);
+    AddStartOption(cmd, &args_,
+                   "an equilibrium: a fold (LP1), branch point (BP1), Hopf point (HB1) or any "
+                   "point (E1.12)");
     cmd->add_option("--normalise", normalise_,
                     "state with r_k = 1 in the eigenvectors (default: the first)");
     if (hopf_) {
@@ -57,6 +60,11 @@ class BranchCommand : public Command {
   int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
     const ModelInfo& info = s.model->info();
+    if (s.saved && s.saved->kind == SavedPointKind::kOrbit)
+      throw InputError(
+          fmt::format("--start {}: a periodic orbit; {} follows equilibria (orbits "
+                      "start there with `cycles --start`)",
+                      args_.start, hopf_ ? "hopf" : "continue"));
     if (!cycles_.csv_path.empty() && !with_cycles_)
       throw InputError("--cycles-csv needs --cycles (the orbits it tabulates)");
     if (!report_path_.empty() && hopf_ && !at_.empty())
@@ -159,6 +167,7 @@ class BranchCommand : public Command {
       cycles = ContinueCyclesFromHopfPoints(s, parameter, hopf_points, labels, cycles_, from,
                                             ParseOptionValue(branch_.to, "--to"));
       out << cycles.text;
+      LabelCycleSpecialPoints(&cycles.json);
       j["cycle_branches"] = cycles.json;
       if (!cycles_.csv_path.empty())
         outputs.Stage(cycles_.csv_path, CycleBranchesToCsv(info, cycles.branches));

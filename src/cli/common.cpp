@@ -225,11 +225,22 @@ double ParseOptionValue(const std::string& text, const std::string& option) {
                   option, text));
 }
 
+CLI::Option* AddStartOption(CLI::App* cmd, CommonArgs* args, const std::string& what) {
+  return cmd->add_option("--start", args->start,
+                         "start from a labelled point of an earlier run's --json output, "
+                         "FILE:LABEL: " +
+                             what + " (docs/restart.md)");
+}
+
 Setup PrepareModel(const CommonArgs& a) {
   Setup s;
   s.model = LoadModel(a.model);
   const ModelInfo& info = s.model->info();
   s.at = OperatingPoint::Defaults(*s.model);
+  if (!a.start.empty()) {
+    s.saved = ReadSavedPoint(a.start, info);
+    s.at = s.saved->at;
+  }
   for (const auto& text : a.sets) {
     const auto [name, value] = ParseAssignment(text, "--set");
     if (!info.FindParameter(name) && (info.FindState(name) || info.FindInput(name))) {

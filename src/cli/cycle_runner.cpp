@@ -235,8 +235,11 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
           continue;
         }
         try {
-          queue.push_back({StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled,
-                           job.depth + 1, job.from_branch_point, {}});
+          queue.push_back({StartFromPeriodDoubling(*s.model, branch, index, doubled),
+                           doubled,
+                           job.depth + 1,
+                           job.from_branch_point,
+                           {}});
         } catch (const NumericalError& e) {
           report->text += fmt::format("  no switch at PD {} = {:.10g}: {}\n", branch.parameter_name,
                                       branch.points[index].parameter, e.what());
@@ -278,6 +281,37 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
     Setup at_hopf = s;
     at_hopf.at = h.point;
     RunWithSwitches(at_hopf, parameter, std::move(start), args, options, &report);
+  }
+  return report;
+}
+
+CycleReport ContinueCyclesFromSavedOrbit(const Setup& s, int parameter, const SavedPoint& saved,
+                                         const CycleArgs& args, double from, double to) {
+  CycleReport report;
+  CycleOptions options = MakeCycleOptions(args, s.model->info().state_count(), from, to);
+  // The saved orbit as a branch of one point, at the parameter values of
+  // the new run.
+  CycleBranch branch;
+  branch.parameter = parameter;
+  branch.parameter_name = s.model->info().parameters[parameter].name;
+  branch.base = s.at;
+  CyclePoint point;
+  point.orbit = saved.orbit;
+  point.parameter = s.at.p[parameter];
+  branch.points.push_back(std::move(point));
+  std::vector<CycleStart> starts;
+  if (saved.orbit_type == CyclePointType::kPeriodDoubling) {
+    options.ntst = 2 * options.ntst;  // the doubled orbit keeps its resolution
+    CheckCycleOptions(s.model->info().state_count(), options);
+    starts.push_back(StartFromPeriodDoubling(*s.model, branch, 0, options));
+  } else if (saved.orbit_type == CyclePointType::kBranchPoint) {
+    starts = StartsFromCycleBranchPoint(*s.model, branch, 0, options);
+  } else {
+    starts.push_back(StartFromOrbit(s.at, parameter, saved.orbit, options));
+  }
+  for (CycleStart& start : starts) {
+    start.origin = fmt::format("{}: {}", saved.Describe(), start.origin);
+    RunWithSwitches(s, parameter, std::move(start), args, options, &report);
   }
   return report;
 }

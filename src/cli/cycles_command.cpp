@@ -39,6 +39,12 @@ class CyclesCommand : public Command {
     cmd->add_option("--orbit", orbit_path_,
                     "start from an orbit: CSV time series over one period (columns t, states)");
     cmd->add_option("--normalise", normalise_, "state with r_k = 1 in the Hopf eigenvector");
+    AddStartOption(cmd, &args_,
+                   "a Hopf point (HB1), an orbit (UZ1, C1.40), a period doubling (PD1: the "
+                   "doubled branch) or a branch point of cycles (BPC1: the other branch)")
+        ->excludes("--orbit")
+        ->excludes("--at")
+        ->excludes("--hopf");
     AddCycleOptions(cmd, &cycles_);
     AddReportOption(cmd, &report_path_);
     return cmd;
@@ -46,6 +52,11 @@ class CyclesCommand : public Command {
 
   int Run(std::ostream& standard_output, std::ostream& err) override {
     const Setup s = PrepareModel(args_);
+    if (s.saved && s.saved->kind == SavedPointKind::kEquilibrium)
+      throw InputError(fmt::format(
+          "--start {}: an equilibrium{}, not a Hopf point or an orbit: orbits start from those "
+          "(an equilibrium branch starts there with `continue --start`)",
+          args_.start, s.saved->type.empty() ? "" : " (" + s.saved->type + ")"));
     const ModelInfo& info = s.model->info();
     RecordInputFile(orbit_path_);  // read later; no output may replace it
     OutputFiles outputs(standard_output);
@@ -78,14 +89,19 @@ class CyclesCommand : public Command {
     BifurcationStudy study;
     study.info = info;
     bool equilibrium_memory_limit = false;
-    if (!orbit_path_.empty()) {
+    if (s.saved && s.saved->kind == SavedPointKind::kOrbit) {
+      report = ContinueCyclesFromSavedOrbit(s, parameter, *s.saved, cycles_, from, to);
+    } else if (!orbit_path_.empty()) {
       Setup start = s;
       start.at.p[parameter] = from;
       report = ContinueCyclesFromOrbitFile(start, parameter, orbit_path_, cycles_, from, to);
     } else {
       std::vector<HopfNormalForm> hopf;
       std::vector<std::string> labels;
-      if (!at_.empty()) {
+      if (s.saved) {  // a Hopf point
+        hopf.push_back(ComputeHopfNormalForm(*s.model, s.at, parameter, hopf_options));
+        labels.push_back(s.saved->label);
+      } else if (!at_.empty()) {
         OperatingPoint at = s.at;
         at.p[parameter] = ParseOptionValue(at_, "--at");
         hopf.push_back(ComputeHopfNormalForm(*s.model, at, parameter, hopf_options));
@@ -144,6 +160,7 @@ class CyclesCommand : public Command {
       report = ContinueCyclesFromHopfPoints(s, parameter, hopf, labels, cycles_, from, to);
     }
     out << report.text;
+    LabelCycleSpecialPoints(&report.json);
     j["cycle_branches"] = report.json;
     // Written also when a branch stopped early (exit code 1 below).
     StageOutputs(args_, j, CycleBranchesToCsv(info, report.branches), &outputs);

@@ -15,6 +15,10 @@
 namespace bifctl {
 
 std::string ReadInputFile(const std::string& path, const std::string& what) {
+  return ReadInputFile(path, what, kMaxInputFileBytes);
+}
+
+std::string ReadInputFile(const std::string& path, const std::string& what, size_t max_bytes) {
   std::error_code error;
   if (std::filesystem::is_directory(path, error)) {
     throw InputError({path, 0, 0}, fmt::format("is a directory, not a {}", what));
@@ -28,10 +32,10 @@ std::string ReadInputFile(const std::string& path, const std::string& what) {
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     text.append(buffer, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxInputFileBytes) {
+    if (text.size() > max_bytes) {
       throw InputError({path, 0, 0},
                        fmt::format("the {} is larger than {} MiB, the limit on input files", what,
-                                   kMaxInputFileBytes >> 20));
+                                   max_bytes >> 20));
     }
   }
   if (in.bad()) throw InputError({path, 0, 0}, fmt::format("cannot read the {}", what));

@@ -4,11 +4,13 @@
 #include <CLI/CLI.hpp>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bifctl/continuation/continuation.hpp"
 #include "bifctl/io/output_files.hpp"
+#include "bifctl/io/saved_point.hpp"
 #include "bifctl/model/derivatives.hpp"
 #include "bifctl/model/model.hpp"
 
@@ -22,8 +24,11 @@ struct CommonArgs {
   std::vector<std::string> inputs;
   std::string json_path;
   std::string csv_path;
+  std::string start;  // --start FILE:LABEL (io/saved_point.hpp), where the command has it
 };
 void AddCommonOptions(CLI::App* cmd, CommonArgs* args, bool with_csv);
+// --start FILE:LABEL, with `what` saying which points the command starts from.
+CLI::Option* AddStartOption(CLI::App* cmd, CommonArgs* args, const std::string& what);
 
 // --param, --from, --to and the continuation controls.
 struct BranchArgs {
@@ -132,6 +137,9 @@ double ParseOptionValue(const std::string& text, const std::string& option);
 struct Setup {
   ModelPtr model;
   OperatingPoint at;
+  // With --start: the point read back (at is its state, parameters and
+  // inputs, with --set, --x0 and --input applied on top).
+  std::optional<SavedPoint> saved;
 };
 Setup PrepareModel(const CommonArgs& args);
 

@@ -84,4 +84,10 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& setup, int parameter,
 CycleReport ContinueCyclesFromOrbitFile(const Setup& setup, int parameter, const std::string& path,
                                         const CycleArgs& args, double from, double to);
 
+// From an orbit of an earlier run (--start FILE:LABEL): the orbit itself,
+// corrected at the parameters of `setup`; at a period doubling (PD) the
+// doubled branch; at a branch point of cycles (BPC) the other branch.
+CycleReport ContinueCyclesFromSavedOrbit(const Setup& setup, int parameter, const SavedPoint& saved,
+                                         const CycleArgs& args, double from, double to);
+
 }  // namespace bifctl

@@ -5,12 +5,15 @@
 // the limit instead of filling the memory.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace bifctl {
 
 // The contents of `path`. `what` names the file in messages ("model file",
-// "aircraft file", "table file"). Throws InputError naming the path.
+// "aircraft file", "table file"). Throws InputError naming the path. At
+// most `max_bytes` (kMaxInputFileBytes unless said).
 std::string ReadInputFile(const std::string& path, const std::string& what);
+std::string ReadInputFile(const std::string& path, const std::string& what, size_t max_bytes);
 
 }  // namespace bifctl

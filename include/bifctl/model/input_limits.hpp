@@ -15,6 +15,12 @@ namespace bifctl {
 // under 0.5 GB while it is read.
 inline constexpr size_t kMaxInputFileBytes = size_t{4} << 20;
 
+// A JSON result read back to start a run from one of its points (--start
+// FILE:LABEL): 64 MiB. With every orbit kept, 500 orbits of a 13-state
+// aircraft on 50 x 4 nodes take about 40 MB; the parsed document takes
+// about as much memory again.
+inline constexpr size_t kMaxSavedRunBytes = size_t{64} << 20;
+
 // One line of a TOML file: 1 MiB.
 inline constexpr size_t kMaxLineBytes = size_t{1} << 20;
 
