@@ -1,5 +1,6 @@
 # Fuzz targets (docs/fuzzing.md): the model-file parser, the aircraft-file
-# parser and the expression parser with the tape compiler, built with
+# parser, the expression parser with the tape compiler and the reader of
+# saved runs (--start FILE:LABEL), built with
 # clang's libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer. A
 # project of its own (the main build uses GCC):
 #   cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++
@@ -29,7 +30,8 @@ set(FUZZ_SOURCES
   model/values.cpp
   aircraft/aircraft_build_ups.cpp aircraft/aircraft_document.cpp aircraft/aircraft_file.cpp
   aircraft/aircraft_loader.cpp aircraft/csv_grid.cpp aircraft/f16.cpp
-  aircraft/mass_properties.cpp aircraft/table.cpp aircraft/units.cpp)
+  aircraft/mass_properties.cpp aircraft/table.cpp aircraft/units.cpp
+  io/saved_point.cpp cycles/cycle_events.cpp cycles/floquet.cpp linalg/spectrum.cpp)
 list(TRANSFORM FUZZ_SOURCES PREPEND ${BIFCTL_ROOT}/src/)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/f16_data.inc "")
 
@@ -45,7 +47,10 @@ target_compile_definitions(fuzz_bifctl PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(fuzz_bifctl PUBLIC -O1 -g ${SANITIZERS} -fsanitize=fuzzer-no-link)
 target_link_options(fuzz_bifctl PUBLIC ${SANITIZERS})
 
-foreach(target model_file aircraft_file expression)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(fuzz_bifctl PUBLIC nlohmann_json::nlohmann_json)
+
+foreach(target model_file aircraft_file expression saved_run)
   add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
   target_link_libraries(${target}_fuzzer PRIVATE fuzz_bifctl)
   target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)

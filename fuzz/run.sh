@@ -37,7 +37,7 @@ echo "fuzz targets built in $((built - start)) s"
 
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export ASAN_OPTIONS=detect_leaks=1
-for target in model_file aircraft_file expression; do
+for target in model_file aircraft_file expression saved_run; do
   corpus="$probe/$target"
   mkdir -p "$corpus"
   seeds=("$here/seeds/$target")
@@ -46,6 +46,7 @@ for target in model_file aircraft_file expression; do
     model_file) seeds+=("$here/../models") ;;
     aircraft_file) dict="$here/aircraft.dict" ;;
     expression) dict="$here/expression.dict" ;;
+    saved_run) dict="$here/json.dict" ;;
   esac
   echo "== $target: $seconds s"
   log="$probe/$target.log"

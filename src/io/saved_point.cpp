@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <optional>
 
@@ -53,7 +54,9 @@ class Reader {
   void ByName(const json& j, const std::vector<Symbol>& symbols, const char* what,
               Eigen::VectorXd* out) const {
     if (!j.is_object()) Fail(fmt::format("the {} are not an object of values by name", what));
-    for (const auto& [name, value] : j.items()) {
+    for (const auto& item : j.items()) {
+      const std::string name = item.key();
+      const json& value = item.value();
       const auto it = std::find_if(symbols.begin(), symbols.end(),
                                    [&](const Symbol& s) { return s.name == name; });
       if (it == symbols.end()) Fail(fmt::format("\"{}\" is not one of the model's {}", name, what));
@@ -98,6 +101,12 @@ json ParseSavedRun(const std::string& file, const std::string& text) {
     if (const size_t colon = what.rfind(": "); colon != std::string::npos)
       what = what.substr(colon + 2);
     throw InputError(where, "not JSON: " + what, line);
+  } catch (const json::exception& e) {
+    // A number out of range (1e400), an invalid escape: no position.
+    std::string what = e.what();
+    if (const size_t bracket = what.find("] "); bracket != std::string::npos)
+      what = what.substr(bracket + 2);
+    throw InputError({file, 0, 0}, "not JSON that bifctl reads: " + what);
   }
 }
 
@@ -206,8 +215,8 @@ PeriodicOrbit ReadOrbit(const Reader& r, const json& j, const ModelInfo& info) {
   for (Eigen::Index i = 1; i < o.mesh.size(); ++i)
     if (!(o.mesh[i] > o.mesh[i - 1])) r.Fail("the orbit's mesh is not increasing");
   const json& ncol = r.Field(j, "ncol");
-  if (!ncol.is_number_integer() || ncol.get<int>() < CollocationScheme::kMinColumns ||
-      ncol.get<int>() > CollocationScheme::kMaxColumns)
+  if (!ncol.is_number_integer() || ncol.get<int64_t>() < CollocationScheme::kMinColumns ||
+      ncol.get<int64_t>() > CollocationScheme::kMaxColumns)
     r.Fail(fmt::format("the orbit's ncol is not an integer from {} to {}",
                        CollocationScheme::kMinColumns, CollocationScheme::kMaxColumns));
   o.ncol = ncol.get<int>();
@@ -271,11 +280,17 @@ SavedPoint ReadSavedPoint(const std::string& spec, const ModelInfo& info) {
         "--start {}: expected FILE:LABEL (a JSON result of bifctl and a label in it, e.g. "
         "run.json:HB1)",
         spec));
+  const std::string file = spec.substr(0, colon);
+  return ParseSavedPoint(ReadInputFile(file, "saved run", kMaxSavedRunBytes), file,
+                         spec.substr(colon + 1), info);
+}
+
+SavedPoint ParseSavedPoint(const std::string& text, const std::string& file,
+                           const std::string& label, const ModelInfo& info) {
   SavedPoint saved;
-  saved.file = spec.substr(0, colon);
-  saved.label = spec.substr(colon + 1);
+  saved.file = file;
+  saved.label = label;
   const Reader r(saved.file, saved.label);
-  const std::string text = ReadInputFile(saved.file, "saved run", kMaxSavedRunBytes);
   const json run = ParseSavedRun(saved.file, text);
   CheckModel(r, run, info);
 

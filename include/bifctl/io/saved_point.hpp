@@ -51,6 +51,9 @@ struct SavedPoint {
 // for a model with other states or parameters, has no such label (the
 // message lists the labels it has), or holds a malformed point.
 SavedPoint ReadSavedPoint(const std::string& spec, const ModelInfo& info);
+// The same for the text of such a file (`file` names it in messages).
+SavedPoint ParseSavedPoint(const std::string& text, const std::string& file,
+                           const std::string& label, const ModelInfo& info);
 
 // Puts the labels LPC1, PD1, NS1, BPC1, UZ1 ... into the `special_points`
 // of an array of orbit branches (cycle_json.hpp), counted over the array.
