@@ -205,6 +205,51 @@ TEST_F(CliTest, DesignWritesAVerifiedClosedLoopThatOtherCommandsAnalyse) {
   EXPECT_NEAR(j["hopf_points"][0]["mu_c"].get<double>(), 0.2753014971813611, 1e-12);
 }
 
+// The range check of a design: over alpha from 0.05 the closed loop's
+// orbits lose stability at its branch point of cycles (alpha = 0.1938), so
+// the law is verified at the design point only; from 0.2 they stay stable
+// to the end of the range, and the verification passes; a bound on the
+// amplitude of beta ends the range where the orbits reach it.
+TEST_F(CliTest, DesignIsCheckedOverTheRangeOfTheParameter) {
+  const std::string design =
+      "design hp115 --param alpha --input dCn --measure beta --terms cubic --target-beta2 -10.22 "
+      "--to 0.6 --json " +
+      Path("d.json") + " --from ";
+  Result r = RunBifctl(design + "0.05");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  nlohmann::json v = nlohmann::json::parse(Read(Path("d.json")))["verification"];
+  EXPECT_TRUE(v["at_design_point"].get<bool>());
+  EXPECT_FALSE(v["passed"].get<bool>());
+  EXPECT_EQ(v["range"]["closed_loop"]["end"], "cycle_bifurcation");
+  EXPECT_NEAR(v["range"]["closed_loop"]["verified_to"].get<double>(), 0.1938125307, 1e-8);
+  EXPECT_NEAR(v["range"]["open_loop"]["verified_to"].get<double>(), 0.1211111088, 1e-8);
+  EXPECT_NE(r.output.find("verification passed at the design point only"), std::string::npos)
+      << r.output;
+
+  r = RunBifctl(design + "0.2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  v = nlohmann::json::parse(Read(Path("d.json")))["verification"];
+  EXPECT_TRUE(v["passed"].get<bool>()) << r.output;
+  EXPECT_EQ(v["range"]["closed_loop"]["end"], "whole_range");
+  EXPECT_NEAR(v["range"]["closed_loop"]["verified_to"].get<double>(), 0.2, 1e-12);
+  EXPECT_NE(r.output.find("verification passed: at the design point and over the range"),
+            std::string::npos)
+      << r.output;
+
+  r = RunBifctl(design + "0.2 --max-amplitude 0.05");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  v = nlohmann::json::parse(Read(Path("d.json")))["verification"];
+  EXPECT_FALSE(v["passed"].get<bool>());
+  EXPECT_EQ(v["range"]["closed_loop"]["end"], "amplitude_bound");
+  EXPECT_LE(v["range"]["closed_loop"]["largest_amplitude"].get<double>(), 0.05);
+  const double end = v["range"]["closed_loop"]["verified_to"].get<double>();
+  EXPECT_GT(end, 0.2);
+  EXPECT_LT(end, 0.275);
+
+  r = RunBifctl(design + "0.2 --max-amplitude -1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 TEST_F(CliTest, DesignMakesTheSubcriticalCaseSupercritical) {
   const Result r = RunBifctl(
       "design hp115 --set n3=-10 --param alpha --input dCn --input dCl "

@@ -180,9 +180,26 @@ TEST(ReportCommand, Hp115OpenAndClosedLoop) {
   const auto r = RunBifctl(kMainJob + " --out " + path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("HB1   alpha = 0.275301497181"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("closed-loop beta2 = -10.22 (target -10.22), verification passed"),
+  EXPECT_NE(r.output.find("closed-loop beta2 = -10.22 (target -10.22), at the design point "
+                          "verified"),
             std::string::npos)
       << r.output;
+  // The range check: the designed orbits lose stability at the closed
+  // loop's branch point of cycles, the open loop's at its own; so the law
+  // is verified at the design point only.
+  EXPECT_NE(r.output.find("range check, open loop:   a branch point of cycles (BP) at alpha = "
+                          "0.1211111088"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("range check, closed loop: a branch point of cycles (BP) at alpha = "
+                          "0.1938125307"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("verification passed at the design point only: over the range the "
+                          "law does its job between 0.2753014972 and 0.1938125307"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("verification passed:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("Report: " + path + " ("), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("11 plots"), std::string::npos) << r.output;
   // A redirected stderr gets no progress bar.

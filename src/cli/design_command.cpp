@@ -21,6 +21,8 @@
 #include "bifctl/control/design.hpp"
 #include "bifctl/control/export.hpp"
 #include "bifctl/control/verify.hpp"
+#include "bifctl/cycles/cycle_continuation.hpp"
+#include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/text.hpp"
 #include "bifctl/model/builtin.hpp"
@@ -98,6 +100,7 @@ class DesignCommand : public Command {
     const int parameter = info.ParameterIndex(parameter_);
     progress_ = ProgressStream(quiet_, err);
     DesignOptions options = MakeDesignOptions(design_, info);
+    const RangeCheckOptions range_options = MakeRangeCheckOptions(design_, info);
     OperatingPoint guess = s.at;
     const std::string point = point_.empty() ? "HB1" : point_;
     const bool well_formed =
@@ -167,6 +170,31 @@ class DesignCommand : public Command {
                        v.mu_c_unchanged ? "unchanged" : "MOVED", v.beta2_error,
                        v.beta2_on_target ? "on target" : "OFF TARGET");
 
+    // Over the range of --from/--to: the orbits of open and closed loop.
+    std::optional<RangeCheck> open_range, closed_range;
+    std::string range_note;
+    if (!from_.empty() && !to_.empty()) {
+      const double from = ParseOptionValue(from_, "--from"), to = ParseOptionValue(to_, "--to");
+      const ModelPtr closed = TextModel::LoadString(closed_loop, info.name + "_closed_loop.toml");
+      try {
+        open_range = CheckRange(s.model, s.at, d.open_loop, parameter, from, to, range_options);
+        closed_range = CheckRange(closed, OperatingPoint::Defaults(*closed), v.closed_loop,
+                                  parameter, from, to, range_options);
+      } catch (const NumericalError& e) {
+        range_note = fmt::format("  range check not done: {}\n", e.what());
+      }
+    } else {
+      range_note =
+          "  range check not done: give --from and --to (the range of " + parameter_ + ")\n";
+    }
+    out << range_note << FormatRangeChecks(open_range, closed_range, v.passed());
+    auto range_json = [](const std::optional<RangeCheck>& c) {
+      if (!c) return json(nullptr);
+      return json{{"passed", c->passed},           {"mu_c", c->mu_c},
+                  {"verified_to", c->verified_to}, {"end", ToString(c->end)},
+                  {"reason", c->reason},           {"largest_amplitude", c->largest_amplitude}};
+    };
+
     json report = {
         {"model", ToJson(info)},
         {"open_loop", ToJson(d.design_model->info(), d.open_loop)},
@@ -175,7 +203,12 @@ class DesignCommand : public Command {
         {"series", SeriesJson(d)},
         {"beta2_polynomial", PolynomialJson(d)},
         {"verification",
-         {{"mu_c_shift", v.mu_c_shift}, {"beta2_error", v.beta2_error}, {"passed", v.passed()}}}};
+         {{"mu_c_shift", v.mu_c_shift},
+          {"beta2_error", v.beta2_error},
+          {"at_design_point", v.passed()},
+          {"range",
+           {{"open_loop", range_json(open_range)}, {"closed_loop", range_json(closed_range)}}},
+          {"passed", v.passed() && closed_range && closed_range->passed}}}};
     if (map_request) {
       // Open and closed loop over the same box: where the law keeps the
       // boundary safe.
@@ -236,6 +269,24 @@ class DesignCommand : public Command {
                                        branch.message));
     throw InputError(fmt::format("--point {}: the branch from {} to {} has {} {} point{}", label,
                                  from, to, count, type, count == 1 ? "" : "s"));
+  }
+
+  // The range check of one loop: its equilibria from --from to --to and
+  // the orbits from its Hopf point `hopf`.
+  RangeCheck CheckRange(const ModelPtr& model, OperatingPoint start, const HopfNormalForm& hopf,
+                        int parameter, double from, double to,
+                        const RangeCheckOptions& options) const {
+    BranchArgs b;
+    b.max_memory = max_memory_;
+    start.p[parameter] = from;
+    const std::vector<Branch> equilibria = {ContinueWithProgress(
+        model, start, parameter, MakeContinuationOptions(b, from, to), progress_)};
+    CycleOptions o;
+    o.parameter_min = std::min(from, to);
+    o.parameter_max = std::max(from, to);
+    const CycleBranch orbits =
+        ContinueCycles(model, hopf.point, parameter, StartFromHopf(*model, hopf, o), o);
+    return CheckOrbitsOverRange(orbits, equilibria, hopf.mu_c, options);
   }
 
   // The six files of --out, in the order they are written.

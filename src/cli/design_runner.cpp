@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "bifctl/control/closed_loop.hpp"
@@ -52,6 +53,53 @@ void AddDesignOptions(CLI::App* cmd, DesignArgs* a, bool inputs_required) {
                   "weight of a gain in the norm, NAME=w (K_dCn_beta3=2 or dCn:beta^3=2)");
   cmd->add_option("--washout", a->washout, "washout filter constant d > 0");
   cmd->add_option("--normalise", a->normalise, "state with r_k = 1 (default: first)");
+  cmd->add_option("--max-amplitude", a->max_amplitude,
+                  "range check: the largest amplitude (max - min)/2 of the normalising state the "
+                  "closed-loop orbits may have");
+}
+
+RangeCheckOptions MakeRangeCheckOptions(const DesignArgs& a, const ModelInfo& info) {
+  RangeCheckOptions o;
+  o.amplitude_state = a.normalise.empty() ? 0 : info.StateIndex(a.normalise);
+  if (!a.max_amplitude.empty()) {
+    o.max_amplitude = ParseOptionValue(a.max_amplitude, "--max-amplitude");
+    if (!(o.max_amplitude > 0))
+      throw InputError(fmt::format("--max-amplitude {}: must be positive", a.max_amplitude));
+  }
+  return o;
+}
+
+std::optional<RangeCheck> CheckRangeOf(const std::vector<Branch>& equilibria,
+                                       const std::vector<CycleBranch>& cycles, double mu_c,
+                                       const RangeCheckOptions& options) {
+  const CycleBranch* from_hopf = nullptr;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const CycleBranch& c : cycles) {
+    if (c.points.empty() || c.origin.rfind("HB", 0) != 0) continue;
+    const double distance = std::abs(c.points.front().parameter - mu_c);
+    if (distance < nearest) {
+      nearest = distance;
+      from_hopf = &c;
+    }
+  }
+  if (from_hopf == nullptr || nearest > 1e-2 * std::max(1.0, std::abs(mu_c))) return std::nullopt;
+  return CheckOrbitsOverRange(*from_hopf, equilibria, mu_c, options);
+}
+
+std::string FormatRangeChecks(const std::optional<RangeCheck>& open,
+                              const std::optional<RangeCheck>& closed, bool local_passed) {
+  std::string out;
+  if (open) out += fmt::format("  range check, open loop:   {}\n", open->reason);
+  if (closed) out += fmt::format("  range check, closed loop: {}\n", closed->reason);
+  if (!local_passed) return out + "  verification FAILED at the design point\n";
+  if (!closed)
+    return out + "  verification passed at the design point only (no orbits over the range)\n";
+  if (closed->passed)
+    return out + "  verification passed: at the design point and over the range\n";
+  return out + fmt::format(
+                   "  verification passed at the design point only: over the range the law "
+                   "does its job between {:.10g} and {:.10g}\n",
+                   closed->mu_c, closed->verified_to);
 }
 
 DesignOptions MakeDesignOptions(const DesignArgs& a, const ModelInfo& info) {

@@ -221,6 +221,7 @@ class ReportCommand : public Command {
     if (design_.has_goal()) {
       if (design_.inputs.empty()) throw InputError("a design goal needs --input (the effector)");
       design_options = MakeDesignOptions(design_, info);
+      range_options_ = MakeRangeCheckOptions(design_, info);
     } else if (!design_.inputs.empty()) {
       throw InputError("--input needs a design goal: --target-beta2 or --target-amplitude");
     }
@@ -320,14 +321,23 @@ class ReportCommand : public Command {
           closed.model, MapByName(info, sim.start, *closed.model), t_end, simulation_memory);
       out << fmt::format("closed-loop simulation: {}; {}\n", closed_run.message,
                          closed_run.steady_state.message);
+      std::optional<RangeCheck> open_range, closed_range;
+      if (!no_cycles_) {
+        open_range = CheckRangeOf(open.study.branches, open.study.cycles, open.hopf.front().mu_c,
+                                  range_options_);
+        closed_range = CheckRangeOf(closed_study.study.branches, closed_study.study.cycles,
+                                    vd.verification.closed_loop.mu_c, range_options_);
+      }
+      const std::string range_text =
+          FormatRangeChecks(open_range, closed_range, vd.verification.passed());
       doc.sections.push_back(
-          DesignSection(vd, open, closed_study, run, closed_run, *design_options));
+          DesignSection(vd, open, closed_study, run, closed_run, *design_options, range_text));
       for (auto& section : StudySections(closed_study.study, "closed", " (closed loop)"))
         doc.sections.push_back(std::move(section));
       out << fmt::format(
-          "design: {}; closed-loop beta2 = {:.8g} (target {:.8g}), verification {}\n",
+          "design: {}; closed-loop beta2 = {:.8g} (target {:.8g}), at the design point {}\n{}",
           LawSummary(vd.design), vd.verification.closed_loop.beta2, vd.design.target_beta2,
-          vd.verification.passed() ? "passed" : "FAILED");
+          vd.verification.passed() ? "verified" : "NOT verified", range_text);
       failed = failed || !vd.verification.passed();
       if (map_request)
         maps.push_back(ComputeLoopMap("closed loop", closed.model, closed.at, *map_request));
@@ -387,8 +397,8 @@ class ReportCommand : public Command {
 
   ReportSection DesignSection(const VerifiedDesign& vd, const StudyResult& open,
                               const StudyResult& closed, const SimulationResult& open_run,
-                              const SimulationResult& closed_run,
-                              const DesignOptions& options) const {
+                              const SimulationResult& closed_run, const DesignOptions& options,
+                              const std::string& range_text) const {
     const HopfDesign& d = vd.design;
     const HopfNormalForm& o = d.open_loop;
     const HopfNormalForm& c = vd.verification.closed_loop;
@@ -401,6 +411,11 @@ class ReportCommand : public Command {
         vd.verification.mu_c_unchanged ? "unchanged" : "moved", vd.verification.beta2_error,
         vd.verification.beta2_on_target ? "on target" : "off target")});
     s.blocks.push_back(ReportPreformatted{LawText(d)});
+    s.blocks.push_back(ReportParagraph{
+        "Over the range, along the orbits born at the Hopf point (where they stop being stable, "
+        "meet a bifurcation of cycles, exceed --max-amplitude, or the equilibria bifurcate "
+        "again):"});
+    s.blocks.push_back(ReportPreformatted{range_text});
     ReportTable t;
     t.header = {"", "open loop", "closed loop"};
     t.rows.push_back({o.parameter_name + "_c", Cell(o.mu_c), Cell(c.mu_c)});
@@ -448,6 +463,7 @@ class ReportCommand : public Command {
   CommonArgs args_;
   BranchArgs branch_;
   CycleArgs cycles_;
+  RangeCheckOptions range_options_;
   DesignArgs design_;
   MapArgs map_;
   std::string out_path_, sim_at_, sim_t_, basin_at_;
