@@ -453,9 +453,6 @@ TEST_F(OutputFilesCli, OutputsARunCannotWriteAreRefused) {
        "--report needs a branch"},
       {{"simulate", "hp115", "--t", "1", "--ensemble", runs, "--events-csv", Path("out")},
        "--events-csv is for one run"},
-      {{"design", model, "--param", "mu", "--point", "BP1", "--input", "u", "--measure", "x",
-        "--terms", "cubic", "--target-beta2", "-4", "--out", Path("out")},
-       "--out writes the files of one Hopf design, not with --point BP1"},
       {{"design", "hp115", "--param", "alpha", "--near", "0.275", "--input", "dCn", "--measure",
         "beta", "--terms", "cubic", "--target-beta2", "-10.22", "--out", "-"},
        "--out names a directory"},
@@ -477,6 +474,31 @@ TEST_F(OutputFilesCli, OutputsARunCannotWriteAreRefused) {
   EXPECT_NEAR(j["branch_point"]["open_loop"].get<double>(), -2.0, 1e-12);
   EXPECT_NEAR(j["branch_point"]["gains"]["K_u_x3"].get<double>(), -1.0, 1e-12);  // 2 K = -2
   EXPECT_NEAR(j["branch_point"]["closed_loop"].get<double>(), -4.0, 1e-12);
+  // Verified on its closed-loop model file, analysed from scratch.
+  EXPECT_TRUE(j["verification"]["passed"].get<bool>());
+  EXPECT_TRUE(j["verification"]["point_kept"].get<bool>());
+  EXPECT_NEAR(j["verification"]["closed_loop_from_file"].get<double>(), -4.0, 1e-10);
+
+  // And --out writes its six files, like a Hopf design; the closed loop is
+  // a model file other commands analyse (the pitchfork stays at mu = 0).
+  const Outcome out =
+      Run({"design", model, "--param", "mu", "--point", "BP1", "--input", "u", "--measure", "x",
+           "--terms", "cubic", "--target-beta2", "-4", "--out", Path("bp")});
+  ASSERT_EQ(out.exit_code(), 0) << out.err;
+  for (const char* f :
+       {"closed_loop.toml", "law.txt", "law.tex", "law.c", "law.json", "design.json"})
+    EXPECT_TRUE(fs::exists(Path("bp") + "/" + f)) << f;
+  EXPECT_EQ(Read(Path("bp") + "/law.txt"), "u = -1*x^3\n");
+  const auto law = nlohmann::json::parse(Read(Path("bp") + "/law.json"));
+  EXPECT_NEAR(law["beta2_closed_loop"].get<double>(), -4.0, 1e-10);
+  EXPECT_EQ(law["operating_point"]["point"], "pitchfork point");
+  const Outcome again = Run({"continue", Path("bp") + "/closed_loop.toml", "--param", "mu",
+                             "--from", "-0.5", "--to", "0.5", "--json", Path("again.json")});
+  ASSERT_EQ(again.exit_code(), 0) << again.err;
+  const auto branch = nlohmann::json::parse(Read(Path("again.json")))["branches"][0];
+  ASSERT_EQ(branch["normal_forms"].size(), 1u);
+  EXPECT_NEAR(branch["normal_forms"][0]["mu_c"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(branch["normal_forms"][0]["beta2"].get<double>(), -4.0, 1e-9);
 }
 
 // The run blocks opening a FIFO that has no reader: every regular output's

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -25,6 +26,7 @@
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/text.hpp"
+#include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/builtin.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/text_model.hpp"
@@ -113,10 +115,8 @@ class DesignCommand : public Command {
       throw InputError(
           fmt::format("--point {}: expected HB, BP or LP and a number (HB1, BP2, ...)", point));
     const bool stationary = point.rfind("BP", 0) == 0;
-    if (!out_dir_.empty() && (stationary || !schedule_.empty())) {
-      throw InputError(fmt::format("--out writes the files of one Hopf design, not with {}",
-                                   stationary ? "--point " + point : "--schedule"));
-    }
+    if (!out_dir_.empty() && !schedule_.empty())
+      throw InputError("--out writes the files of one design, not with --schedule");
     if (out_dir_ == "-")
       throw InputError("--out names a directory (for six files), not standard output");
     std::optional<MapRequest> map_request;
@@ -141,7 +141,7 @@ class DesignCommand : public Command {
     } else if (!near_.empty()) {
       guess.p[parameter] = ParseOptionValue(near_, "--near");
     }
-    if (stationary) return RunStationary(s, guess, options, &outputs, out);
+    if (stationary) return RunStationary(s, guess, parameter, options, &outputs, out);
     if (!schedule_.empty()) return RunSchedule(s, guess, parameter, options, &outputs, out);
 
     const HopfDesign d = DesignHopfControl(s.model, guess, parameter, options);
@@ -296,34 +296,94 @@ class DesignCommand : public Command {
     return (std::filesystem::path(out_dir_) / name).string();
   }
 
-  int RunStationary(const Setup& s, const OperatingPoint& at, const DesignOptions& o,
+  int RunStationary(const Setup& s, const OperatingPoint& at, int parameter, const DesignOptions& o,
                     OutputFiles* outputs, std::ostream& out) const {
+    const ModelInfo& info = s.model->info();
     const StationaryDesign d = DesignStationaryControl(s.model, at, o);
     const char* name = d.kind == BranchPointKind::kPitchfork ? "beta2" : "beta1";
     out << fmt::format("{} point: {} = {:.10g} open loop, target {:.10g}\n", ToString(d.kind), name,
                        d.open_loop_coefficient, d.target);
     if (d.status == DesignStatus::kUnreachable) throw NumericalError(d.message);
-    for (size_t j = 0; j < d.law.inputs.size(); ++j)
-      out << "  " << d.law.input_names[j] << " = " << d.law.Formula(static_cast<int>(j)) << "\n";
+    const DesignedLaw law = Describe(d, info, parameter_, at);
+    out << Indent(LawText(law));
     out << fmt::format("closed loop {} = {:.10g}\n", name, d.closed_loop_coefficient);
-    json law = json::array();
+
+    // The closed loop as a model file, analysed from scratch: the point is
+    // still an equilibrium with a zero eigenvalue (the law vanishes there
+    // with its first derivatives), and its coefficient is the target.
+    const std::string closed_loop = ClosedLoopFileAt(s.model, law, at);
+    const ModelPtr closed = TextModel::LoadString(closed_loop, info.name + "_closed_loop.toml");
+    const OperatingPoint closed_at = OperatingPoint::Defaults(*closed);
+    const double residual = Rhs(*closed, closed_at).lpNorm<Eigen::Infinity>();
+    const Spectrum spectrum = ComputeSpectrum(StateJacobian(*closed, closed_at), false);
+    double nearest_zero = std::numeric_limits<double>::infinity();
+    for (const auto& lambda : spectrum.eigenvalues)
+      nearest_zero = std::min(nearest_zero, std::abs(lambda));
+    const bool point_kept =
+        residual <= 1e-9 * std::max(1.0, closed_at.x.lpNorm<Eigen::Infinity>()) &&
+        nearest_zero <= 1e-8 * spectrum.scale;
+    double from_file = std::numeric_limits<double>::quiet_NaN();
+    std::string why;
+    try {
+      const StationaryCoefficients c =
+          ComputeStationaryCoefficients(*closed, closed_at, o.normalise_component);
+      from_file = d.kind == BranchPointKind::kPitchfork ? c.beta2 : c.beta1;
+    } catch (const NumericalError& e) {
+      why = e.what();
+    }
+    const bool on_target = std::isfinite(from_file) && std::abs(from_file - d.target) <=
+                                                           1e-6 * std::max(1.0, std::abs(d.target));
+    out << "\nVerification on the closed-loop model file (analysed from scratch):\n";
+    out << fmt::format(
+        "  the {} at {} = {:.12g}: residual {:.3e}, eigenvalue nearest 0 {:.3e} ({})\n",
+        ToString(d.kind) + " point", parameter_, at.p[parameter], residual, nearest_zero,
+        point_kept ? "kept" : "MOVED");
+    if (std::isfinite(from_file))
+      out << fmt::format("  {} = {:.10g}, {} - target {:.3e} ({})\n", name, from_file, name,
+                         from_file - d.target, on_target ? "on target" : "OFF TARGET");
+    else
+      out << fmt::format("  {} not computed: {}\n", name, why);
+
+    json law_json = json::array();
     for (size_t j = 0; j < d.law.inputs.size(); ++j)
-      law.push_back(
+      law_json.push_back(
           {{"input", d.law.input_names[j]}, {"formula", d.law.Formula(static_cast<int>(j), 17)}});
     json gains = json::object();
     for (int k = 0; k < d.law.gains.size(); ++k) gains[d.law.GainName(k)] = d.law.gains[k];
-    StageOutputs(args_,
-                 {{"model", ToJson(s.model->info())},
-                  {"branch_point",
-                   {{"kind", ToString(d.kind)},
-                    {"coefficient", name},
-                    {"open_loop", d.open_loop_coefficient},
-                    {"target", d.target},
-                    {"closed_loop", d.closed_loop_coefficient},
-                    {"gains", gains},
-                    {"law", law}}}},
-                 "", outputs);
+    const json report = {
+        {"model", ToJson(info)},
+        {"branch_point",
+         {{"kind", ToString(d.kind)},
+          {"coefficient", name},
+          {"open_loop", d.open_loop_coefficient},
+          {"target", d.target},
+          {"closed_loop", d.closed_loop_coefficient},
+          {"gains", gains},
+          {"law", law_json}}},
+        {"verification",
+         {{"residual", residual},
+          {"eigenvalue_nearest_zero", nearest_zero},
+          {"point_kept", point_kept},
+          {"closed_loop_from_file", std::isfinite(from_file) ? json(from_file) : json(nullptr)},
+          {"passed", point_kept && on_target}}}};
+    StageOutputs(args_, report, "", outputs);
+    if (!out_dir_.empty()) {
+      outputs->Stage(DesignFile("closed_loop.toml"), closed_loop);
+      outputs->Stage(DesignFile("law.txt"), LawText(law));
+      outputs->Stage(DesignFile("law.tex"), LawLatex(law));
+      outputs->Stage(DesignFile("law.c"), LawCFunction(law, info.name));
+      outputs->Stage(DesignFile("law.json"), LawJson(law).dump(2) + "\n");
+      outputs->Stage(DesignFile("design.json"), report.dump(2) + "\n");
+    }
     outputs->Commit();
+    if (!out_dir_.empty())
+      out << "\nWrote " << DesignFile("")
+          << "{closed_loop.toml, law.txt, law.tex, law.c, law.json, design.json}\n";
+    if (!(point_kept && on_target)) {
+      out << "error: verification failed: the closed loop does not have the designed "
+             "coefficient at the branch point\n";
+      return 1;
+    }
     return 0;
   }
 

@@ -138,23 +138,27 @@ DesignOptions MakeDesignOptions(const DesignArgs& a, const ModelInfo& info) {
   return o;
 }
 
-std::string ClosedLoopFileFor(const ModelPtr& model, const HopfDesign& d) {
+std::string ClosedLoopFileAt(const ModelPtr& model, const DesignedLaw& law,
+                             const OperatingPoint& at) {
   const ModelInfo& info = model->info();
   ModelSource source = SourceOf(model)->source();
-  for (int i = 0; i < info.parameter_count(); ++i)
-    source.info.parameters[i].value = d.open_loop.point.p[i];
-  for (int i = 0; i < info.state_count(); ++i) source.info.states[i].value = d.open_loop.point.x[i];
+  for (int i = 0; i < info.parameter_count(); ++i) source.info.parameters[i].value = at.p[i];
+  for (int i = 0; i < info.state_count(); ++i) source.info.states[i].value = at.x[i];
   ClosedLoopFile file;
   file.open_loop = &source;
-  file.law = &d.law;
-  file.washout_states = d.washout_states;
-  file.washout_d = d.washout_d;
+  file.law = law.law;
+  file.washout_states = law.washout_states;
+  file.washout_d = law.washout_d;
   file.comment = fmt::format(
       "Closed loop written by `bifctl design`: {} with purely nonlinear feedback\n"
-      "designed at {} = {:.12g} for beta2 = {:.10g} (open loop {:.10g}).\n{}",
-      info.name, d.open_loop.parameter_name, d.open_loop.mu_c, d.target_beta2, d.open_loop.beta2,
-      LawText(d));
+      "designed at the {} {} = {:.12g} for {} = {:.10g} (open loop {:.10g}).\n{}",
+      info.name, law.point, law.parameter_name, law.mu_c, law.coefficient, law.target,
+      law.open_loop, LawText(law));
   return WriteClosedLoopToml(file);
+}
+
+std::string ClosedLoopFileFor(const ModelPtr& model, const HopfDesign& d) {
+  return ClosedLoopFileAt(model, Describe(d), d.open_loop.point);
 }
 
 DesignVerification VerifyNearHopfPoint(const HopfDesign& d, const std::string& closed_loop) {

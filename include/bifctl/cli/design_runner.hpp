@@ -10,6 +10,7 @@
 
 #include "bifctl/cli/common.hpp"
 #include "bifctl/control/design.hpp"
+#include "bifctl/control/export.hpp"
 #include "bifctl/control/range_check.hpp"
 #include "bifctl/control/verify.hpp"
 
@@ -41,6 +42,9 @@ struct VerifiedDesign {
 // with the design point's parameter values and equilibrium as initial
 // state, and a comment with the law.
 std::string ClosedLoopFileFor(const ModelPtr& model, const HopfDesign& design);
+// The same for any designed law (a stationary design, say) at `at`.
+std::string ClosedLoopFileAt(const ModelPtr& model, const DesignedLaw& law,
+                             const OperatingPoint& at);
 
 // VerifyDesign over mu_c +- 10% (at least +- 0.01).
 DesignVerification VerifyNearHopfPoint(const HopfDesign& design, const std::string& closed_loop);
