@@ -242,6 +242,7 @@ TEST_F(CliTest, DesignIsCheckedOverTheRangeOfTheParameter) {
   EXPECT_FALSE(v["passed"].get<bool>());
   EXPECT_EQ(v["range"]["closed_loop"]["end"], "amplitude_bound");
   EXPECT_LE(v["range"]["closed_loop"]["largest_amplitude"].get<double>(), 0.05);
+  EXPECT_GE(v["range"]["closed_loop"]["largest_amplitude"].get<double>(), 0.045);
   const double end = v["range"]["closed_loop"]["verified_to"].get<double>();
   EXPECT_GT(end, 0.2);
   EXPECT_LT(end, 0.275);

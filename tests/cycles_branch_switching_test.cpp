@@ -74,8 +74,9 @@ struct Switched {
   std::vector<CycleBranch> others;
 };
 
-Switched SwitchAtTheBranchPoint(const std::shared_ptr<TextModel>& model) {
-  const CycleOptions o = Options(-0.3, 0.3);
+Switched SwitchAtTheBranchPoint(const std::shared_ptr<TextModel>& model, bool keep_orbits = true) {
+  CycleOptions o = Options(-0.3, 0.3);
+  o.keep_orbits = keep_orbits;
   const OperatingPoint at = OperatingPoint::Defaults(*model);
   Switched s;
   s.base = ContinueCycles(model, at, 0, StartFromOrbit(at, 0, Circle(o.ntst, o.ncol, 0.0), o), o);
@@ -130,9 +131,14 @@ TEST(CycleBranchSwitching, PitchforkOfCyclesGivesBothHalvesOfTheNewBranch) {
 // z' = mu z - z^2: a transcritical point of cycles at mu = 0 with the new
 // branch z = mu on both sides, z-multiplier exp(2 pi (mu - 2 z)) =
 // exp(-2 pi mu).
-TEST(CycleBranchSwitching, TranscriticalPointOfCyclesGivesTheCrossingBranch) {
+// The same without keeping the orbits of regular points (as when no JSON
+// is written): the point before the branch point keeps its own, for the
+// direction of the branch.
+class Transcritical : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Transcritical, APointOfCyclesGivesTheCrossingBranch) {
   auto model = ModelFromText(Oscillator("mu*z - z^2"));
-  const Switched s = SwitchAtTheBranchPoint(model);
+  const Switched s = SwitchAtTheBranchPoint(model, GetParam());
   ASSERT_EQ(s.others.size(), 2u);
   bool below = false, above = false;
   for (const CycleBranch& b : s.others) {
@@ -152,6 +158,12 @@ TEST(CycleBranchSwitching, TranscriticalPointOfCyclesGivesTheCrossingBranch) {
   }
   EXPECT_TRUE(below && above);
 }
+
+INSTANTIATE_TEST_SUITE_P(CycleBranchSwitching, Transcritical, ::testing::Bool(),
+                         [](const auto& info) {
+                           return info.param ? std::string("KeepingOrbits")
+                                             : std::string("WithoutOrbits");
+                         });
 
 // Where z = 0 has a nontrivial multiplier 1 only once the phase-shift one is
 // counted, nothing is switched: a point that is no branch point is refused.

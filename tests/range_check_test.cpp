@@ -89,6 +89,8 @@ TEST(RangeCheck, EndsWhereTheAmplitudeExceedsItsBound) {
   EXPECT_LE(c.verified_to, 0.09);
   EXPECT_GT(c.verified_to, 0.09 - 0.05);  // within one step of it
   EXPECT_LE(c.largest_amplitude, 0.3);
+  EXPECT_GE(c.largest_amplitude, 0.25);  // the last orbit within a step of the bound
+  EXPECT_NEAR(c.largest_amplitude, std::sqrt(c.verified_to), 1e-6);
 }
 
 TEST(RangeCheck, SubcriticalOrbitsFailAtTheHopfPoint) {
@@ -120,6 +122,8 @@ TEST(RangeCheck, AnotherBifurcationOfTheEquilibriaEndsTheRange) {
   const Computed r = Compute(text, 0.5);
   const RangeCheck c = CheckOrbitsOverRange(r.orbits, r.equilibria, r.mu_c, {});
   EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.end, RangeCheckEnd::kEquilibriumBifurcation) << c.reason;
+  EXPECT_NE(c.reason.find("the equilibria bifurcate again (BP)"), std::string::npos) << c.reason;
   EXPECT_NEAR(c.verified_to, 0.1, 1e-7) << c.reason;
 }
 

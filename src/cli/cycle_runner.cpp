@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bifctl/cycles/cycle_start.hpp"
+#include "bifctl/cycles/mesh_adaptation.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/cycle_text.hpp"
 #include "bifctl/io/progress.hpp"
@@ -136,17 +137,34 @@ CycleBranch ContinueCyclesWithProgress(const Setup& s, int parameter, const Cycl
 // points, and with --switch the other branches through its branch points
 // of cycles (breadth first; the branches switched to at a BP do not switch
 // again), appending everything to the report.
-void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const CycleArgs& args,
-                     CycleOptions options, CycleReport* report) {
+//
+// `starts` begin the run; when they are the two sides of a branch point
+// (`branch_point`: its OrbitSignature), they are treated as switched
+// branches from it.
+void RunWithSwitches(const Setup& s, int parameter, std::vector<CycleStart> starts,
+                     const CycleArgs& args, CycleOptions options, CycleReport* report,
+                     const Eigen::VectorXd* branch_point = nullptr) {
   const ModelInfo& info = s.model->info();
   struct Pending {
     CycleStart start;
     CycleOptions options;
-    int depth;
+    int depth = 0;
+    // Switched to at a branch point: compared with the other switched
+    // branches, and not switched again at branch points.
     bool from_branch_point = false;
-    Eigen::VectorXd branch_point;  // the OrbitSignature of the point it starts from
+    Eigen::VectorXd branch_point;  // the OrbitSignature of that point
+    bool switch_at_branch_points = true;
   };
-  std::vector<Pending> queue{{std::move(start), options, 0, false}};
+  std::vector<Pending> queue;
+  for (CycleStart& start : starts) {
+    Pending job{std::move(start), options};
+    if (branch_point != nullptr) {
+      job.from_branch_point = true;
+      job.branch_point = *branch_point;
+      job.switch_at_branch_points = false;
+    }
+    queue.push_back(std::move(job));
+  }
   struct Switched {
     size_t index;                  // into report->branches
     Eigen::VectorXd branch_point;  // where it started
@@ -160,6 +178,7 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
   auto passes = [](const CycleBranch& b, const Eigen::VectorXd& point) {
     for (size_t k = 0; k < b.points.size(); ++k) {
       const Eigen::VectorXd here = OrbitSignature(b.points[k]);
+      if (here.size() != point.size()) return false;
       double step = 0;
       if (k > 0) step = std::max(step, (here - OrbitSignature(b.points[k - 1])).norm());
       if (k + 1 < b.points.size())
@@ -176,7 +195,8 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
       const CycleBranch* covered = nullptr;
       for (const Switched& k : switched) {
         const CycleBranch& b = report->branches[k.index];
-        const bool same_start = k.branch_point == job.branch_point;
+        const bool same_start =
+            k.branch_point.size() == job.branch_point.size() && k.branch_point == job.branch_point;
         if (same_start ? b.termination == CycleTermination::kClosed : passes(b, job.branch_point))
           covered = &b;
       }
@@ -235,24 +255,30 @@ void RunWithSwitches(const Setup& s, int parameter, CycleStart start, const Cycl
           continue;
         }
         try {
-          queue.push_back({StartFromPeriodDoubling(*s.model, branch, index, doubled),
-                           doubled,
-                           job.depth + 1,
-                           job.from_branch_point,
-                           {}});
+          Pending child{StartFromPeriodDoubling(*s.model, branch, index, doubled), doubled,
+                        job.depth + 1};
+          child.switch_at_branch_points = job.switch_at_branch_points;
+          queue.push_back(std::move(child));
         } catch (const NumericalError& e) {
           report->text += fmt::format("  no switch at PD {} = {:.10g}: {}\n", branch.parameter_name,
                                       branch.points[index].parameter, e.what());
         }
       }
     }
-    if (args.switch_branch_points && !job.from_branch_point) {
+    if (args.switch_branch_points && job.switch_at_branch_points) {
       for (int index : branch.special) {
         if (branch.points[index].type != CyclePointType::kBranchPoint) continue;
         try {
-          for (CycleStart& other : StartsFromCycleBranchPoint(*s.model, branch, index, job.options))
-            queue.push_back({std::move(other), job.options, job.depth, true,
-                             OrbitSignature(branch.points[index])});
+          for (CycleStart& other :
+               StartsFromCycleBranchPoint(*s.model, branch, index, job.options)) {
+            Pending side{std::move(other),
+                         job.options,
+                         job.depth,
+                         true,
+                         OrbitSignature(branch.points[index]),
+                         false};
+            queue.push_back(std::move(side));
+          }
         } catch (const NumericalError& e) {
           report->text += fmt::format("  no switch at BP {} = {:.10g}: {}\n", branch.parameter_name,
                                       branch.points[index].parameter, e.what());
@@ -280,7 +306,7 @@ CycleReport ContinueCyclesFromHopfPoints(const Setup& s, int parameter,
                                h.parameter_name, h.mu_c, h.ShortVerdict());
     Setup at_hopf = s;
     at_hopf.at = h.point;
-    RunWithSwitches(at_hopf, parameter, std::move(start), args, options, &report);
+    RunWithSwitches(at_hopf, parameter, {std::move(start)}, args, options, &report);
   }
   return report;
 }
@@ -295,9 +321,15 @@ CycleReport ContinueCyclesFromSavedOrbit(const Setup& s, int parameter, const Sa
   branch.parameter = parameter;
   branch.parameter_name = s.model->info().parameters[parameter].name;
   branch.base = s.at;
+  // On the mesh of this run (NTST, NCOL of its options, which the memory
+  // budget has accepted), whatever the file's mesh was.
   CyclePoint point;
   point.orbit = saved.orbit;
+  if (point.orbit.ncol != options.ncol)
+    point.orbit = Remesh(point.orbit, point.orbit.mesh, options.ncol);
+  point.orbit = Remesh(point.orbit, EquidistributedMesh(point.orbit, options.ntst));
   point.parameter = s.at.p[parameter];
+  point.measures = MeasureOrbit(point.orbit);
   branch.points.push_back(std::move(point));
   std::vector<CycleStart> starts;
   if (saved.orbit_type == CyclePointType::kPeriodDoubling) {
@@ -309,10 +341,12 @@ CycleReport ContinueCyclesFromSavedOrbit(const Setup& s, int parameter, const Sa
   } else {
     starts.push_back(StartFromOrbit(s.at, parameter, saved.orbit, options));
   }
-  for (CycleStart& start : starts) {
+  for (CycleStart& start : starts)
     start.origin = fmt::format("{}: {}", saved.Describe(), start.origin);
-    RunWithSwitches(s, parameter, std::move(start), args, options, &report);
-  }
+  // Both sides of a branch point in one run: a closed loop is computed once.
+  const Eigen::VectorXd signature = OrbitSignature(branch.points.front());
+  RunWithSwitches(s, parameter, std::move(starts), args, options, &report,
+                  saved.orbit_type == CyclePointType::kBranchPoint ? &signature : nullptr);
   return report;
 }
 
@@ -381,7 +415,7 @@ CycleReport ContinueCyclesFromOrbitFile(const Setup& s, int parameter, const std
   start.origin = fmt::format("the orbit in {} (period {:.8g}) at {} = {:.10g}", path, orbit.period,
                              info.parameters[parameter].name, s.at.p[parameter]);
   CycleReport report;
-  RunWithSwitches(s, parameter, std::move(start), args, options, &report);
+  RunWithSwitches(s, parameter, {std::move(start)}, args, options, &report);
   return report;
 }
 

@@ -967,8 +967,14 @@ void CycleContinuation::Step() {
   }
   std::sort(found.begin(), found.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  // The previous newest point is no longer the newest.
-  if (!o.keep_orbits && branch.points.back().type == CyclePointType::kRegular) {
+  // The previous newest point is no longer the newest. Before a branch
+  // point it keeps its orbit: the switch to the other branch there takes
+  // its secant for the direction of this one (cycle_start.hpp).
+  const bool before_branch_point = std::any_of(found.begin(), found.end(), [](const auto& f) {
+    return f.second.type == CyclePointType::kBranchPoint;
+  });
+  if (!o.keep_orbits && !before_branch_point &&
+      branch.points.back().type == CyclePointType::kRegular) {
     PeriodicOrbit& dropped = branch.points.back().orbit;
     dropped.nodes.resize(0, 0);
     dropped.mesh.resize(0);

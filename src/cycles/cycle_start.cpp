@@ -162,10 +162,21 @@ std::vector<CycleStart> StartsFromCycleBranchPoint(const Model& model, const Cyc
   direction.orbit.nodes = c2 * w1 - c1 * w2;
   direction.orbit.period = 0.0;
   direction.parameter = 0.0;
-  // Against the branch's tangent, the secant from the point before.
-  const int before = point_index > 0 ? point_index - 1 : point_index + 1;
-  if (before < static_cast<int>(branch.points.size()) &&
-      branch.points[before].orbit.nodes.size() > 0) {
+  // Against the branch's tangent, the secant from the nearest regular point
+  // before it (or after it) that kept its orbit; another special point
+  // located in the same step would give a secant of rounding noise.
+  auto usable = [&](int k) {
+    const CyclePointType t = branch.points[k].type;
+    return (t == CyclePointType::kRegular || t == CyclePointType::kStart ||
+            t == CyclePointType::kEnd) &&
+           branch.points[k].orbit.nodes.size() > 0;
+  };
+  int before = -1;
+  for (int k = point_index - 1; k >= 0 && before < 0; --k)
+    if (usable(k)) before = k;
+  for (int k = point_index + 1; k < static_cast<int>(branch.points.size()) && before < 0; ++k)
+    if (usable(k)) before = k;
+  if (before >= 0) {
     const CyclePoint& other = branch.points[before];
     PeriodicOrbit neighbour = other.orbit;
     if (neighbour.ncol != point.orbit.ncol)

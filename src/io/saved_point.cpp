@@ -225,13 +225,18 @@ PeriodicOrbit ReadOrbit(const Reader& r, const json& j, const ModelInfo& info) {
   const size_t nodes = static_cast<size_t>(o.ntst()) * o.ncol + 1;
   const json& states = r.Field(j, "states");
   if (!states.is_object()) r.Fail("the orbit's states are not an object of arrays by name");
+  // Every state's values checked before anything of their size is made.
+  for (const Symbol& state : info.states) {
+    if (!states.contains(state.name))
+      r.Fail(fmt::format("the orbit has no values of \"{}\"", state.name));
+    const json& values = states[state.name];
+    if (!values.is_array() || values.size() != nodes)
+      r.Fail(
+          fmt::format("the orbit's \"{}\" has not NTST NCOL + 1 = {} values", state.name, nodes));
+  }
   o.nodes.resize(info.state_count(), static_cast<Eigen::Index>(nodes));
   for (int s = 0; s < info.state_count(); ++s) {
-    const std::string& name = info.states[s].name;
-    if (!states.contains(name)) r.Fail(fmt::format("the orbit has no values of \"{}\"", name));
-    const json& values = states[name];
-    if (!values.is_array() || values.size() != nodes)
-      r.Fail(fmt::format("the orbit's \"{}\" has not NTST NCOL + 1 = {} values", name, nodes));
+    const json& values = states[info.states[s].name];
     for (size_t c = 0; c < nodes; ++c)
       o.nodes(s, static_cast<Eigen::Index>(c)) = r.Number(values[c], "an orbit value");
   }

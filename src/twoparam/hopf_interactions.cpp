@@ -73,6 +73,13 @@ double Ratio(double numerator, double denominator) {
 
 int Sign(double v) { return (v > 0) - (v < 0); }
 
+// How many eigenvalues have |Re| within `axis`.
+int OnTheAxis(const Spectrum& s, double axis) {
+  int count = 0;
+  for (const auto& lambda : s.eigenvalues) count += std::abs(lambda.real()) <= axis;
+  return count;
+}
+
 }  // namespace
 
 ZeroHopfNormalForm ComputeZeroHopfNormalForm(const Model& model, const OperatingPoint& at) {
@@ -82,14 +89,21 @@ ZeroHopfNormalForm ComputeZeroHopfNormalForm(const Model& model, const Operating
   int k0 = 0;
   for (int j = 1; j < s.eigenvalues.size(); ++j)
     if (std::abs(s.eigenvalues[j]) < std::abs(s.eigenvalues[k0])) k0 = j;
-  if (std::abs(s.eigenvalues[k0].imag()) > frequency_floor)
-    throw NumericalError("no real eigenvalue near zero: not a zero-Hopf point");
-  const std::vector<int> pairs = PairsNearestTheAxis(s, frequency_floor, k0);
-  if (pairs.empty())
+  // Located points are on the axis to far better than this.
+  const double axis = 1e-6 * s.scale;
+  if (std::abs(s.eigenvalues[k0]) > axis)
     throw NumericalError(
-        "no pair of imaginary eigenvalues beside the zero one: not a zero-Hopf "
-        "point");
+        fmt::format("no eigenvalue at zero (the nearest is {:.3e}): not a zero-Hopf point",
+                    std::abs(s.eigenvalues[k0])));
+  const std::vector<int> pairs = PairsNearestTheAxis(s, frequency_floor, k0);
+  if (pairs.empty() || std::abs(s.eigenvalues[pairs.front()].real()) > axis)
+    throw NumericalError(
+        "no pair of imaginary eigenvalues beside the zero one: not a zero-Hopf point");
   const int k1 = pairs.front();
+  if (OnTheAxis(s, axis) > 3)
+    throw NumericalError(
+        "more than a zero eigenvalue and one imaginary pair on the axis: a point of higher "
+        "codimension");
   ZeroHopfNormalForm z;
   z.omega = s.eigenvalues[k1].imag();
   const Complex iw(0.0, z.omega);
@@ -149,6 +163,15 @@ DoubleHopfNormalForm ComputeDoubleHopfNormalForm(const Model& model, const Opera
   const std::vector<int> pairs = PairsNearestTheAxis(s, 1e-8 * s.scale, -1);
   if (pairs.size() < 2)
     throw NumericalError("fewer than two pairs of imaginary eigenvalues: not a double-Hopf point");
+  const double axis = 1e-6 * s.scale;
+  if (std::abs(s.eigenvalues[pairs[1]].real()) > axis)
+    throw NumericalError(fmt::format(
+        "the second pair is off the imaginary axis (real part {:.3e}): not a double-Hopf point",
+        s.eigenvalues[pairs[1]].real()));
+  if (OnTheAxis(s, axis) > 4)
+    throw NumericalError(
+        "more than two imaginary pairs on the axis (or a zero eigenvalue beside them): a point "
+        "of higher codimension");
   int k1 = pairs[0], k2 = pairs[1];
   if (s.eigenvalues[k1].imag() < s.eigenvalues[k2].imag()) std::swap(k1, k2);
   DoubleHopfNormalForm h;

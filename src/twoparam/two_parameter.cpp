@@ -202,21 +202,22 @@ void AddNormalForm(const Model& model, const OperatingPoint& point, CodimTwoPoin
         else
           k.insert(k.end(), {{"theta", h.theta}, {"delta", h.delta}});
         if (h.resonance == 3)
-          degenerate = fmt::format(
-              "omega1 : omega2 = {:.6g}, near the strong resonance 3:1: the cubic normal form "
+          degenerate += fmt::format(
+              "{}omega1 : omega2 = {:.6g}, near the strong resonance 3:1: the cubic normal form "
               "misses its resonant terms",
-              h.omega1 / h.omega2);
+              degenerate.empty() ? "" : "; ", h.omega1 / h.omega2);
         break;
       }
     }
   } catch (const NumericalError& e) {
-    c->note = fmt::format("no normal form: {}", e.what());
-    return;
+    degenerate = fmt::format("no normal form: {}", e.what());
+    k.clear();
   }
   for (const auto& [name, value] : k)
     if (!std::isfinite(value)) {
-      c->note = fmt::format("no normal form: {} is not finite here", name);
-      return;
+      degenerate = fmt::format("no normal form: {} is not finite here", name);
+      k.clear();
+      break;
     }
   c->coefficients = std::move(k);
   if (!degenerate.empty()) c->note = c->note.empty() ? degenerate : c->note + "; " + degenerate;
