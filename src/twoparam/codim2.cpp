@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/linalg/normal_form_algebra.hpp"
 #include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -199,56 +200,34 @@ GeneralisedHopfNormalForm ComputeGeneralisedHopfNormalForm(const Model& model,
   GeneralisedHopfNormalForm g;
   g.omega = s.eigenvalues[k].imag();
   const Complex iw(0.0, g.omega);
-  g.q = s.right.col(k).normalized();
-  // <p, q> = conj(p)^T q = 1 with conj(p)^T A = i omega conj(p)^T: conj(p)
-  // is a multiple of the left eigenvector row.
-  const Eigen::VectorXcd left = s.left.row(k).transpose();
-  const Complex lq = (left.array() * g.q.array()).sum();
-  g.p = (left / lq).conjugate();
-  const StateForms forms(model, at);
-  auto B = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) { return forms.B(a, b); };
-  auto C = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c) {
-    return forms.C(a, b, c);
-  };
-  auto D = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
-               const Eigen::VectorXcd& d) { return forms.D(a, b, c, d); };
-  auto E = [&](const Eigen::VectorXcd& a, const Eigen::VectorXcd& b, const Eigen::VectorXcd& c,
-               const Eigen::VectorXcd& d,
-               const Eigen::VectorXcd& e) { return forms.E(a, b, c, d, e); };
+  NormalisedEigenvectorPair(s, k, &g.q, &g.p);
+  const StateForms f(model, at);
   auto inner = [&](const Eigen::VectorXcd& v) { return g.p.dot(v); };  // conj(p)^T v
   const Eigen::MatrixXcd A = J.cast<Complex>();
-  const Eigen::MatrixXcd I = Eigen::MatrixXcd::Identity(n, n);
-  auto solve = [&](Complex shift, const Eigen::VectorXcd& rhs) {
-    return Eigen::VectorXcd((shift * I - A).partialPivLu().solve(rhs));
-  };
   const Eigen::VectorXcd& q = g.q;
   const Eigen::VectorXcd qb = q.conjugate();
-  const Eigen::VectorXcd h20 = solve(2.0 * iw, B(q, q));
-  const Eigen::VectorXcd h11 = solve(0.0, B(q, qb));  // -A^-1 B(q, conj q)
+  const Eigen::VectorXcd h20 = Resolvent(A, 2.0 * iw, f.B(q, q));
+  const Eigen::VectorXcd h11 = Resolvent(A, 0.0, f.B(q, qb));  // -A^-1 B(q, conj q)
   const Eigen::VectorXcd h20b = h20.conjugate();
-  const Eigen::VectorXcd n21 = C(q, q, qb) + B(qb, h20) + 2.0 * B(q, h11);
+  const Eigen::VectorXcd n21 = f.C(q, q, qb) + f.B(qb, h20) + 2.0 * f.B(q, h11);
   g.g21 = inner(n21);
-  const Eigen::VectorXcd h30 = solve(3.0 * iw, C(q, q, q) + 3.0 * B(q, h20));
-  // (i omega - A) h21 = n21 - G21 q with <p, h21> = 0: the bordered system.
-  Eigen::MatrixXcd K = Eigen::MatrixXcd::Zero(n + 1, n + 1);
-  K.topLeftCorner(n, n) = iw * I - A;
-  K.topRightCorner(n, 1) = q;
-  K.bottomLeftCorner(1, n) = g.p.adjoint();
-  Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(n + 1);
-  rhs.head(n) = n21 - g.g21 * q;
-  const Eigen::VectorXcd h21 = K.partialPivLu().solve(rhs).head(n);
+  const Eigen::VectorXcd h30 = Resolvent(A, 3.0 * iw, f.C(q, q, q) + 3.0 * f.B(q, h20));
+  // (i omega - A) h21 = n21 - G21 q with <p, h21> = 0.
+  const Eigen::VectorXcd h21 = BorderedResolvent(A, iw, q, g.p, n21 - g.g21 * q);
   const Eigen::VectorXcd h21b = h21.conjugate();
   const Eigen::VectorXcd h31 =
-      solve(2.0 * iw, D(q, q, q, qb) + 3.0 * C(q, q, h11) + 3.0 * C(q, qb, h20) +
-                          3.0 * B(h20, h11) + B(qb, h30) + 3.0 * B(q, h21) - 3.0 * g.g21 * h20);
+      Resolvent(A, 2.0 * iw,
+                f.D(q, q, q, qb) + 3.0 * f.C(q, q, h11) + 3.0 * f.C(q, qb, h20) +
+                    3.0 * f.B(h20, h11) + f.B(qb, h30) + 3.0 * f.B(q, h21) - 3.0 * g.g21 * h20);
   const Eigen::VectorXcd h22 =
-      solve(0.0, D(q, q, qb, qb) + 4.0 * C(q, qb, h11) + C(qb, qb, h20) + C(q, q, h20b) +
-                     2.0 * B(h11, h11) + 2.0 * B(q, h21b) + 2.0 * B(qb, h21) + B(h20b, h20));
-  g.g32 = inner(E(q, q, q, qb, qb) + D(q, q, q, h20b) + 3.0 * D(q, qb, qb, h20) +
-                6.0 * D(q, q, qb, h11) + C(qb, qb, h30) + 3.0 * C(q, q, h21b) +
-                6.0 * C(q, qb, h21) + 3.0 * C(q, h20b, h20) + 6.0 * C(q, h11, h11) +
-                6.0 * C(qb, h20, h11) + 2.0 * B(qb, h31) + 3.0 * B(q, h22) + B(h20b, h30) +
-                3.0 * B(h21b, h20) + 6.0 * B(h11, h21));
+      Resolvent(A, 0.0,
+                f.D(q, q, qb, qb) + 4.0 * f.C(q, qb, h11) + f.C(qb, qb, h20) + f.C(q, q, h20b) +
+                    2.0 * f.B(h11, h11) + 2.0 * f.B(q, h21b) + 2.0 * f.B(qb, h21) + f.B(h20b, h20));
+  g.g32 = inner(f.E(q, q, q, qb, qb) + f.D(q, q, q, h20b) + 3.0 * f.D(q, qb, qb, h20) +
+                6.0 * f.D(q, q, qb, h11) + f.C(qb, qb, h30) + 3.0 * f.C(q, q, h21b) +
+                6.0 * f.C(q, qb, h21) + 3.0 * f.C(q, h20b, h20) + 6.0 * f.C(q, h11, h11) +
+                6.0 * f.C(qb, h20, h11) + 2.0 * f.B(qb, h31) + 3.0 * f.B(q, h22) + f.B(h20b, h30) +
+                3.0 * f.B(h21b, h20) + 6.0 * f.B(h11, h21));
   g.l1 = g.g21.real() / (2.0 * g.omega);
   g.l2 = g.g32.real() / (12.0 * g.omega);
   return g;

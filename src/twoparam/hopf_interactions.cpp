@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bifctl/linalg/normal_form_algebra.hpp"
 #include "bifctl/linalg/spectrum.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -23,34 +24,6 @@ Eigen::VectorXd RealUnit(const Vector& v) {
   v.cwiseAbs().maxCoeff(&largest);
   const Vector turned = v * (std::abs(v[largest]) / v[largest]);
   return turned.real().normalized();
-}
-
-// The Hopf-type pair q, p of eigenvalue k: |q| = 1, <p, q> = conj(p)^T q = 1.
-void HopfVectors(const Spectrum& s, int k, Vector* q, Vector* p) {
-  *q = s.right.col(k).normalized();
-  const Vector left = s.left.row(k).transpose();
-  *p = (left / (left.array() * q->array()).sum()).conjugate();
-}
-
-// The solution h of (shift - A) h = rhs with <p, h> = 0, where shift is an
-// eigenvalue of A with eigenvector q and rhs is in the range of shift - A:
-// the bordered system [shift - A, q; p^H, 0] is regular there.
-Vector BorderedResolvent(const Eigen::MatrixXcd& A, Complex shift, const Vector& q, const Vector& p,
-                         const Vector& rhs) {
-  const int n = static_cast<int>(A.rows());
-  Eigen::MatrixXcd K = Eigen::MatrixXcd::Zero(n + 1, n + 1);
-  K.topLeftCorner(n, n) = shift * Eigen::MatrixXcd::Identity(n, n) - A;
-  K.topRightCorner(n, 1) = q;
-  K.bottomLeftCorner(1, n) = p.adjoint();
-  Vector r = Vector::Zero(n + 1);
-  r.head(n) = rhs;
-  return K.partialPivLu().solve(r).head(n);
-}
-
-// (shift - A)^-1 rhs for a shift that is not an eigenvalue.
-Vector Resolvent(const Eigen::MatrixXcd& A, Complex shift, const Vector& rhs) {
-  const int n = static_cast<int>(A.rows());
-  return (shift * Eigen::MatrixXcd::Identity(n, n) - A).partialPivLu().solve(rhs);
 }
 
 // Indices of eigenvalues with Im > `minimum_frequency`, nearest the
@@ -110,7 +83,7 @@ ZeroHopfNormalForm ComputeZeroHopfNormalForm(const Model& model, const Operating
   z.q0 = RealUnit(s.right.col(k0));
   z.p0 = RealUnit(s.left.row(k0).transpose());
   z.p0 /= z.p0.dot(z.q0);
-  HopfVectors(s, k1, &z.q1, &z.p1);
+  NormalisedEigenvectorPair(s, k1, &z.q1, &z.p1);
 
   const StateForms forms(model, at);
   const Eigen::MatrixXcd A = J.cast<Complex>();
@@ -185,8 +158,8 @@ DoubleHopfNormalForm ComputeDoubleHopfNormalForm(const Model& model, const Opera
         "the frequencies {:.8g} and {:.8g} are in 1:{} resonance: the double-Hopf normal form "
         "is not defined there",
         h.omega2, h.omega1, h.resonance));
-  HopfVectors(s, k1, &h.q1, &h.p1);
-  HopfVectors(s, k2, &h.q2, &h.p2);
+  NormalisedEigenvectorPair(s, k1, &h.q1, &h.p1);
+  NormalisedEigenvectorPair(s, k2, &h.q2, &h.p2);
   const Complex iw1(0.0, h.omega1), iw2(0.0, h.omega2);
 
   const StateForms forms(model, at);
