@@ -57,6 +57,15 @@ PeriodicOrbit Circle(int ntst, int ncol, double z) {
   return o;
 }
 
+// The nontrivial multiplier along z: the one that is not the radial
+// exp(-4 pi) of the circle.
+double AlongZ(const CyclePoint& p) {
+  double along_z = 0;
+  for (const auto& m : p.multipliers.Nontrivial())
+    if (std::abs(m - std::exp(-4 * M_PI)) > 1e-6) along_z = m.real();
+  return along_z;
+}
+
 CycleOptions Options(double low, double high) {
   CycleOptions o;
   o.ntst = 20;
@@ -118,10 +127,7 @@ TEST(CycleBranchSwitching, PitchforkOfCyclesGivesBothHalvesOfTheNewBranch) {
       EXPECT_NEAR(p.period(), 2 * M_PI, 1e-9);
       EXPECT_NEAR(p.measures.maximum[0], 1.0, 1e-7);
       // Multipliers 1, exp(-4 pi) (radial) and exp(-4 pi mu) (along z).
-      double along_z = 0;
-      for (const auto& m : p.multipliers.Nontrivial())
-        if (std::abs(m - std::exp(-4 * M_PI)) > 1e-6) along_z = m.real();
-      EXPECT_NEAR(along_z, std::exp(-4 * M_PI * p.parameter), 1e-7) << p.parameter;
+      EXPECT_NEAR(AlongZ(p), std::exp(-4 * M_PI * p.parameter), 1e-7) << p.parameter;
     }
     EXPECT_NEAR(b.points.back().parameter, 0.3, 1e-12);
   }
@@ -150,10 +156,7 @@ TEST_P(Transcritical, APointOfCyclesGivesTheCrossingBranch) {
     for (const CyclePoint& p : b.points) {
       EXPECT_NEAR(p.measures.minimum[2], p.parameter, 1e-9);
       EXPECT_NEAR(p.measures.maximum[2], p.parameter, 1e-9);
-      double along_z = 0;
-      for (const auto& m : p.multipliers.Nontrivial())
-        if (std::abs(m - std::exp(-4 * M_PI)) > 1e-6) along_z = m.real();
-      EXPECT_NEAR(along_z, std::exp(-2 * M_PI * p.parameter), 1e-6) << p.parameter;
+      EXPECT_NEAR(AlongZ(p), std::exp(-2 * M_PI * p.parameter), 1e-6) << p.parameter;
     }
   }
   EXPECT_TRUE(below && above);

@@ -10,6 +10,7 @@
 #include "bifctl/model/text_model.hpp"
 #include "bifctl/twoparam/generalised_hopf_cycles.hpp"
 #include "test_support.hpp"
+#include "twoparam_test_support.hpp"
 
 namespace bifctl {
 namespace {
@@ -23,15 +24,7 @@ const CodimTwoPoint* FirstGh(const TwoParameterCurve& c) {
 }
 
 // mu and c in [-1, 1], steps of at most 0.02.
-TwoParameterOptions UnitBox() {
-  TwoParameterOptions o;
-  o.first_min = -1;
-  o.first_max = 1;
-  o.second_min = -1;
-  o.second_max = 1;
-  o.curve.max_step = 0.02;
-  return o;
-}
+TwoParameterOptions UnitBox() { return testing::Box(-1, 1, -1, 1, 0.02); }
 
 // z' = (mu + i) z + c |z|^2 z + d |z|^4 z: r' = r (mu + c r^2 + d r^4), so
 // the orbits fold where c + 2 d r^2 = 0, at mu = c^2 / (4 d), with period

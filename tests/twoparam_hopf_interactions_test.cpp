@@ -16,12 +16,15 @@
 #include "bifctl/twoparam/hopf_interactions.hpp"
 #include "bifctl/twoparam/two_parameter.hpp"
 #include "test_support.hpp"
+#include "twoparam_test_support.hpp"
 
 namespace bifctl {
 namespace {
 
 using Complex = std::complex<double>;
+using testing::Coefficient;
 using testing::ModelFromText;
+using testing::OfType;
 
 // One shear: coordinate `target` += sum linear[j] u_j + sum quadratic[(i,j)]
 // u_i u_j over the other coordinates (0-based).
@@ -203,22 +206,8 @@ TEST(ZeroHopfNormalForm, InvariantsOfAnotherCase) {
   EXPECT_NEAR(z.E, expected.E, 1e-11);
 }
 
-double Coefficient(const CodimTwoPoint& p, const std::string& name) {
-  for (const auto& [key, value] : p.coefficients)
-    if (key == name) return value;
-  ADD_FAILURE() << "no coefficient " << name << " (" << p.note << ")";
-  return std::nan("");
-}
-
-TwoParameterOptions Box() {
-  TwoParameterOptions o;
-  o.first_min = -0.5;
-  o.first_max = 0.5;
-  o.second_min = -0.5;
-  o.second_max = 0.5;
-  o.curve.max_step = 0.05;
-  return o;
-}
+// Both unfolding parameters in [-0.5, 0.5].
+TwoParameterOptions Box() { return testing::Box(-0.5, 0.5, -0.5, 0.5); }
 
 // The fold curve mu1 = 0 (w0 = 0) meets the Hopf curve at (mu1, mu2) =
 // (0, 0): located on both, with the invariants of the normal form.
@@ -228,9 +217,7 @@ TEST(ZeroHopfNormalForm, LocatedOnTheFoldAndTheHopfCurveWithItsInvariants) {
   auto model = ModelFromText(Sheared(3, ZeroHopfEquations(k), kShears3, "mu1 = 0.0\nmu2 = -0.3\n"));
   const TwoParameterCurve fold =
       ContinueFoldCurve(model, OperatingPoint::Defaults(*model), {0, 1}, Box());
-  std::vector<const CodimTwoPoint*> zh;
-  for (const CodimTwoPoint& p : fold.codim2)
-    if (p.type == CodimTwoType::kZeroHopf) zh.push_back(&p);
+  std::vector<const CodimTwoPoint*> zh = OfType(fold, CodimTwoType::kZeroHopf);
   ASSERT_EQ(zh.size(), 1u);
   EXPECT_NEAR(fold.points[zh[0]->index].first, 0.0, 1e-10);
   EXPECT_NEAR(fold.points[zh[0]->index].second, 0.0, 1e-9);
@@ -249,9 +236,7 @@ TEST(ZeroHopfNormalForm, LocatedOnTheFoldAndTheHopfCurveWithItsInvariants) {
   const HopfNormalForm h = ComputeHopfNormalForm(*model, at, 0);
   EXPECT_NEAR(h.point.p[0], at.p[0], 1e-12);
   const TwoParameterCurve hopf = ContinueHopfCurve(model, h, {0, 1}, Box());
-  zh.clear();
-  for (const CodimTwoPoint& p : hopf.codim2)
-    if (p.type == CodimTwoType::kZeroHopf) zh.push_back(&p);
+  zh = OfType(hopf, CodimTwoType::kZeroHopf);
   ASSERT_EQ(zh.size(), 1u);
   EXPECT_NEAR(hopf.points[zh[0]->index].first, 0.0, 1e-10);
   EXPECT_NEAR(hopf.points[zh[0]->index].second, 0.0, 1e-9);
@@ -349,9 +334,7 @@ TEST(DoubleHopfNormalForm, LocatedOnTheHopfCurveWithItsInvariants) {
   const HopfNormalForm h = ComputeHopfNormalForm(*model, OperatingPoint::Defaults(*model), 0);
   ASSERT_NEAR(h.omega, k.omega1, 1e-12);
   const TwoParameterCurve c = ContinueHopfCurve(model, h, {0, 1}, Box());
-  std::vector<const CodimTwoPoint*> hh;
-  for (const CodimTwoPoint& p : c.codim2)
-    if (p.type == CodimTwoType::kDoubleHopf) hh.push_back(&p);
+  const std::vector<const CodimTwoPoint*> hh = OfType(c, CodimTwoType::kDoubleHopf);
   ASSERT_EQ(hh.size(), 1u);
   EXPECT_NEAR(c.points[hh[0]->index].first, 0.0, 1e-10);
   EXPECT_NEAR(c.points[hh[0]->index].second, 0.0, 1e-9);

@@ -9,6 +9,7 @@
 #include "bifctl/model/builtin.hpp"
 #include "bifctl/twoparam/two_parameter.hpp"
 #include "test_support.hpp"
+#include "twoparam_test_support.hpp"
 
 namespace bifctl {
 namespace {
@@ -16,29 +17,9 @@ namespace {
 using testing::DefaultsWith;
 using testing::ModelFromText;
 
-std::vector<const CodimTwoPoint*> OfType(const TwoParameterCurve& c, CodimTwoType type) {
-  std::vector<const CodimTwoPoint*> out;
-  for (const CodimTwoPoint& p : c.codim2)
-    if (p.type == type) out.push_back(&p);
-  return out;
-}
-
-double Coefficient(const CodimTwoPoint& p, const std::string& name) {
-  for (const auto& [key, value] : p.coefficients)
-    if (key == name) return value;
-  ADD_FAILURE() << "no coefficient " << name;
-  return std::nan("");
-}
-
-TwoParameterOptions Box(double a0, double a1, double b0, double b1, double max_step = 0.05) {
-  TwoParameterOptions o;
-  o.first_min = a0;
-  o.first_max = a1;
-  o.second_min = b0;
-  o.second_max = b1;
-  o.curve.max_step = max_step;
-  return o;
-}
+using testing::Box;
+using testing::Coefficient;
+using testing::OfType;
 
 // x' = y, y' = b1 + b2 y + x^2 + s x y with s = -1: a = 1, b = s at the
 // origin. Equilibria (x0, 0) with x0^2 = -b1: the fold curve is b1 = 0, the
