@@ -206,6 +206,21 @@ TEST(ZeroHopfNormalForm, InvariantsOfAnotherCase) {
   EXPECT_NEAR(z.E, expected.E, 1e-11);
 }
 
+// G200 = 0 after the change of coordinates: b is rounding (B(q0, q0) is far
+// from zero, its projection on p0 is not), so the point is degenerate, with
+// no sign and no theta or E made of noise.
+TEST(ZeroHopfNormalForm, ADegenerateBIsZeroNotRounding) {
+  ZeroHopfCoefficients k;
+  k.g200 = 0.0;
+  auto model = ModelFromText(Sheared(3, ZeroHopfEquations(k), kShears3, kUnfolding));
+  const ZeroHopfNormalForm z = ComputeZeroHopfNormalForm(*model, OperatingPoint::Defaults(*model));
+  EXPECT_EQ(z.g200, 0.0);
+  EXPECT_EQ(z.s, 0);
+  EXPECT_EQ(z.theta, 0.0);
+  EXPECT_EQ(z.E, 0.0);
+  EXPECT_NE(z.g011, 0.0);
+}
+
 // Both unfolding parameters in [-0.5, 0.5].
 TwoParameterOptions Box() { return testing::Box(-0.5, 0.5, -0.5, 0.5); }
 
@@ -323,6 +338,20 @@ TEST(DoubleHopfNormalForm, FrequenciesInResonanceAreRefusedOrFlagged) {
   k.omega1 = 3.0;  // 1:3, computed and flagged
   model = ModelFromText(Sheared(4, DoubleHopfEquations(k), kShears4, kUnfolding));
   EXPECT_EQ(ComputeDoubleHopfNormalForm(*model, OperatingPoint::Defaults(*model)).resonance, 3);
+}
+
+// Re G0021 = 0 after the change of coordinates: p22 is zero, not rounding,
+// and theta (p12 / p22) is not made of noise.
+TEST(DoubleHopfNormalForm, ADegenerateP22IsZeroNotRounding) {
+  DoubleHopfCoefficients k;
+  k.g0021 = {0.0, -0.6};
+  auto model = ModelFromText(Sheared(4, DoubleHopfEquations(k), kShears4, kUnfolding));
+  const DoubleHopfNormalForm h =
+      ComputeDoubleHopfNormalForm(*model, OperatingPoint::Defaults(*model));
+  EXPECT_EQ(h.p22, 0.0);
+  EXPECT_EQ(h.theta, 0.0);
+  EXPECT_NE(h.p11, 0.0);
+  EXPECT_NEAR(h.delta, -0.9 / -0.5, 1e-11);
 }
 
 // The Hopf curve of the first pair (mu1 = 0) meets that of the second at

@@ -97,8 +97,14 @@ ZeroHopfNormalForm ComputeZeroHopfNormalForm(const Model& model, const Operating
   // manifold, h_jkl for w0^j w1^k conj(w1)^l.
   const Vector b00 = forms.B(q0, q0), b01 = forms.B(q0, q1), b11b = forms.B(q1, q1b);
   z.g200 = project0(b00).real();
+  // A projection is zero within rounding when it is that small against the
+  // size of what was projected: b or c is then zero (a degenerate point),
+  // not a number whose sign and ratios mean something.
+  const double rounding = 1e-10 * z.p0.norm();
+  if (std::abs(z.g200) <= rounding * b00.norm()) z.g200 = 0.0;
   z.g110 = project1(b01);
   z.g011 = project0(b11b).real();
+  if (std::abs(z.g011) <= rounding * b11b.norm()) z.g011 = 0.0;
   const Vector h200 = BorderedResolvent(A, 0.0, q0, p0, b00 - z.g200 * q0);
   const Vector h110 = BorderedResolvent(A, iw, q1, z.p1, b01 - z.g110 * q1);
   const Vector h011 = BorderedResolvent(A, 0.0, q0, p0, b11b - z.g011 * q0);
@@ -176,12 +182,18 @@ DoubleHopfNormalForm ComputeDoubleHopfNormalForm(const Model& model, const Opera
   const Vector h0011 = Resolvent(A, 0.0, forms.B(q2, q2b));
   const Vector h1001b = h1001.conjugate();
 
-  h.g2100 = h.p1.dot(2.0 * forms.B(h1100, q1) + forms.B(h2000, q1b) + forms.C(q1, q1, q1b));
+  const Vector n2100 = 2.0 * forms.B(h1100, q1) + forms.B(h2000, q1b) + forms.C(q1, q1, q1b);
+  h.g2100 = h.p1.dot(n2100);
   h.g1011 = h.p1.dot(forms.B(h0011, q1) + forms.B(h1001, q2) + forms.B(h1010, q2b) +
                      forms.C(q1, q2, q2b));
   h.g1110 = h.p2.dot(forms.B(h1001b, q1) + forms.B(h1010, q1b) + forms.B(h1100, q2) +
                      forms.C(q1, q1b, q2));
-  h.g0021 = h.p2.dot(2.0 * forms.B(h0011, q2) + forms.B(h0020, q2b) + forms.C(q2, q2, q2b));
+  const Vector n0021 = 2.0 * forms.B(h0011, q2) + forms.B(h0020, q2b) + forms.C(q2, q2, q2b);
+  h.g0021 = h.p2.dot(n0021);
+  // The first Lyapunov coefficients of the two pairs divide: zero within
+  // rounding against the size of what was projected is zero (degenerate).
+  if (std::abs(h.g2100.real()) <= 1e-10 * h.p1.norm() * n2100.norm()) h.g2100.real(0.0);
+  if (std::abs(h.g0021.real()) <= 1e-10 * h.p2.norm() * n0021.norm()) h.g0021.real(0.0);
   h.p11 = h.g2100.real() / 2.0;
   h.p12 = h.g1011.real();
   h.p21 = h.g1110.real();

@@ -39,7 +39,9 @@ struct ZeroHopfNormalForm {
   double b = 0.0, c = 0.0;
   std::complex<double> d;
   double e = 0.0;
-  int s = 0;                    // sign(b c), 0 where b or c is zero (a degenerate point)
+  // sign(b c); 0 where b or c is zero, or zero within rounding against the
+  // size of B(q0, q0), B(q1, conj q1) (a degenerate point)
+  int s = 0;
   double theta = 0.0, E = 0.0;  // zero where b is zero
 };
 // NumericalError when the Jacobian at `at` has no zero eigenvalue beside a
