@@ -136,21 +136,33 @@ endforeach()
 add_library(bifctl_lib ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
-# fmt and toml++ are used as header-only libraries (Debian ships them as
-# shared libraries only), so that the executable can be linked statically.
-# The sanitized build links dynamically anyway: there fmt comes from its
-# shared library and toml++ is compiled once (cmake/toml_implementation.cpp),
-# as in fuzz/, instead of in every file that includes them.
+# fmt comes from its shared library and toml++ is compiled once
+# (cmake/toml_implementation.cpp) instead of in every file that includes
+# them: header-only, each costs every such file about 5 s of compile time.
+# Only a static executable (BIFCTL_STATIC, below) needs them header-only,
+# since Debian ships them as shared libraries only.
+option(BIFCTL_STATIC "Link the bifctl executable statically (fmt, toml++ header-only)" OFF)
 if(BIFCTL_SANITIZE)
-  target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                        PRIVATE CLI11::CLI11 Boost::headers)
-  target_sources(bifctl_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmake/toml_implementation.cpp)
-  target_compile_definitions(bifctl_lib PUBLIC TOML_HEADER_ONLY=0)
-else()
+  set(BIFCTL_STATIC OFF)
+endif()
+if(BIFCTL_STATIC)
   target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt-header-only
                         nlohmann_json::nlohmann_json
                         PRIVATE CLI11::CLI11 Boost::headers)
   target_compile_definitions(bifctl_lib PRIVATE TOML_HEADER_ONLY=1)
+else()
+  target_link_libraries(bifctl_lib PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                        PRIVATE CLI11::CLI11 Boost::headers)
+  target_sources(bifctl_lib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmake/toml_implementation.cpp)
+  target_compile_definitions(bifctl_lib PUBLIC TOML_HEADER_ONLY=0)
+endif()
+# The headers that most files include, parsed once (half the compile time
+# of a file that includes them is their parsing).
+option(BIFCTL_PRECOMPILED_HEADERS "Precompile the common headers" ON)
+if(BIFCTL_PRECOMPILED_HEADERS)
+  target_precompile_headers(bifctl_lib PRIVATE
+    <algorithm> <cmath> <complex> <functional> <map> <memory> <optional> <string>
+    <vector> <Eigen/Dense> <fmt/format.h> <nlohmann/json.hpp>)
 endif()
 target_compile_options(bifctl_lib PRIVATE -Wall -Wextra)
 # For the tests and benchmarks (they find the model files by it); INTERFACE,
@@ -179,10 +191,9 @@ if(BIFCTL_ORDER_FUNCTIONS AND EXISTS ${BIFCTL_HOT_FUNCTIONS})
   endif()
 endif()
 # A static executable starts in about half the time of one that loads
-# libstdc++ at run time (1.4 against 2.9 ms for hello world here), which is
-# a fifth of a short run.
-option(BIFCTL_STATIC "Link the bifctl executable statically" ON)
-if(BIFCTL_STATIC AND NOT BIFCTL_SANITIZE)
+# libstdc++ at run time (1.4 against 2.9 ms for hello world here): worth it
+# only for runs of a few milliseconds, so OFF by default (option above).
+if(BIFCTL_STATIC)
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_LINK_OPTIONS -static)
   check_cxx_source_compiles("#include <iostream>\nint main() { std::cout << 1; }"

@@ -1,5 +1,5 @@
-// toml++'s implementation, compiled once for the sanitized build
-// (BIFCTL_SANITIZE; the library's sources include it with
-// TOML_HEADER_ONLY=0 there). The release build uses it header-only.
+// toml++'s implementation, compiled once (the library's sources include it
+// with TOML_HEADER_ONLY=0); a static build (BIFCTL_STATIC) uses it
+// header-only instead.
 #define TOML_IMPLEMENTATION
 #include <toml++/toml.h>

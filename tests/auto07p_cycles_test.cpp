@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bifctl/bifurcation/hopf.hpp"
+#include "bifctl/cyclecurves/cycle_curve.hpp"
 #include "bifctl/cycles/cycle_continuation.hpp"
 #include "bifctl/cycles/cycle_start.hpp"
 #include "bifctl/model/builtin.hpp"
@@ -70,9 +71,16 @@ struct AutoOrbit {
   double parameter;
   PeriodicOrbit orbit;
 };
+// A labelled point of AUTO's curve of cycle bifurcations (runs 5 and 6).
+struct AutoCurvePoint {
+  int run;
+  std::string type;
+  double first, second, period;
+};
 struct AutoResult {
   std::vector<AutoSpecial> special;
   std::vector<AutoOrbit> orbits;
+  std::vector<AutoCurvePoint> curve;
 };
 
 AutoResult ParseAuto(const std::string& output, int dimension) {
@@ -83,7 +91,11 @@ AutoResult ParseAuto(const std::string& output, int dimension) {
     std::istringstream fields(line);
     std::string kind;
     fields >> kind;
-    if (kind == "special") {
+    if (kind == "curve") {
+      AutoCurvePoint c;
+      fields >> c.run >> c.type >> c.first >> c.second >> c.period;
+      r.curve.push_back(c);
+    } else if (kind == "special") {
       AutoSpecial s;
       fields >> s.run >> s.type >> s.parameter >> s.period;
       r.special.push_back(s);
@@ -188,6 +200,29 @@ class Auto07pCyclesTest : public ::testing::Test {
     }
   }
 
+  // Every UZ point of AUTO's curve against bifctl's point at the same value
+  // of the second parameter: the first parameter and the period to 1e-7.
+  static void CompareCurve(const AutoResult& a, const CycleCurve& curve, int expected) {
+    int compared = 0;
+    for (const AutoCurvePoint& c : a.curve) {
+      if (c.type != "UZ") continue;
+      const CycleCurvePoint* match = nullptr;
+      for (const CycleCurvePoint& p : curve.points)
+        if (p.user_value && std::abs(p.second - c.second) < 1e-9 * (1 + std::abs(c.second)))
+          match = &p;
+      ASSERT_NE(match, nullptr) << "no bifctl point at " << c.second;
+      std::printf(
+          "  %s curve at %-6.4g  %s: bifctl %-16.12g AUTO %-16.12g  period %-14.10g (AUTO "
+          "%-14.10g)\n",
+          ToString(curve.kind).c_str(), c.second, curve.first_name.c_str(), match->first, c.first,
+          match->period, c.period);
+      EXPECT_NEAR(match->first, c.first, 1e-7 * (1 + std::abs(c.first))) << "at " << c.second;
+      EXPECT_NEAR(match->period, c.period, 1e-7 * c.period) << "at " << c.second;
+      ++compared;
+    }
+    EXPECT_EQ(compared, expected);
+  }
+
   static CycleOptions Options(int ntst, double from, double to, std::vector<double> uz) {
     CycleOptions o;
     o.ntst = ntst;
@@ -260,6 +295,57 @@ TEST_F(Auto07pCyclesTest, RosslerPeriodDoublingCascade) {
   EXPECT_NEAR(doubled.points.front().period(), 2 * b.points[pd].period(), 1e-9);
   CompareOrbits(a, 3, doubled);
   CompareSpecial(a, 3, doubled, 1e-7);
+}
+
+// The curve of period doublings of the Roessler orbits in (a, c), from the
+// period doubling at c = 4: AUTO's UZ points at c = 3.8, 4.2 and 4.4.
+TEST_F(Auto07pCyclesTest, RosslerPeriodDoublingCurve) {
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/rossler.toml"));
+  const AutoResult a = RunAuto("rossler --curve 3 PD 3.8,4.2,4.4", 3);
+  const HopfNormalForm h =
+      ComputeHopfNormalForm(*model, testing::DefaultsWith(*model, "a", 0.13), 0);
+  CycleOptions o = Options(50, 0.1, 0.4, {});
+  o.max_step = 0.1;
+  const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  int pd = -1;
+  for (int i : b.special)
+    if (b.points[i].type == CyclePointType::kPeriodDoubling) pd = i;
+  ASSERT_GE(pd, 0);
+  CycleCurveOptions options;
+  options.first_min = 0.1, options.first_max = 0.6;
+  options.second_min = 3.7, options.second_max = 4.5;
+  options.second_values = {3.8, 4.2, 4.4};
+  options.newton_tolerance = 1e-10;
+  const CycleCurve curve = ContinueCycleCurve(model, b, pd, 2, options);
+  CompareCurve(a, curve, 3);
+}
+
+// The fold of cycles of the quintic Hopf normal form in (mu, omega): mu =
+// -1/4 for every omega, period 2 pi / omega; AUTO's UZ points at omega =
+// 0.5, 1.5 and 2.
+TEST_F(Auto07pCyclesTest, QuinticFoldOfCyclesCurve) {
+  ModelPtr model = TextModel::LoadFile(testing::SourcePath("models/hopf_quintic.toml"));
+  const AutoResult a = RunAuto("hopf_quintic --curve 2 LP 0.5,1.5,2", 2);
+  const HopfNormalForm h =
+      ComputeHopfNormalForm(*model, testing::DefaultsWith(*model, "mu", 0.0), 0);
+  CycleOptions o = Options(30, -0.6, 0.6, {});
+  o.max_step = 0.1;
+  const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  int fold = -1;
+  for (int i : b.special)
+    if (b.points[i].type == CyclePointType::kFold) fold = i;
+  ASSERT_GE(fold, 0);
+  CycleCurveOptions options;
+  options.first_min = -1, options.first_max = 1;
+  options.second_min = 0.4, options.second_max = 2.1;
+  options.second_values = {0.5, 1.5, 2.0};
+  options.newton_tolerance = 1e-10;
+  const CycleCurve curve = ContinueCycleCurve(model, b, fold, 1, options);
+  CompareCurve(a, curve, 3);
+  for (const CycleCurvePoint& p : curve.points) {
+    EXPECT_NEAR(p.first, -0.25, 1e-9);
+    EXPECT_NEAR(p.period, 2 * M_PI / p.second, 1e-8 * p.period);
+  }
 }
 
 }  // namespace

@@ -156,5 +156,43 @@ y = "y*(1 - rho^2) + x*speed"
   EXPECT_NE(bad_ncol.output.find("NCOL"), std::string::npos) << bad_ncol.output;
 }
 
+// `cycles --curve`: the period doubling of the Roessler orbits continued in
+// (a, c), as a table, JSON and CSV; its points agree with the library's
+// curve (tests/cyclecurves_cycle_curve_test.cpp checks the closed forms,
+// tests/auto07p_cycles_test.cpp this curve against AUTO-07p).
+TEST(CyclesCli, CurvesOfCycleBifurcationsInTwoParameters) {
+  const std::string json = TempPath("rossler_pd.json"), csv = TempPath("rossler_pd.csv");
+  const Result r =
+      Bifctl("cycles " + testing::SourcePath("models/rossler.toml") +
+             " --param a --from 0.1 --to 0.4 --curve c=3.9:4.1 --json " + json + " --csv " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("PD curve from PD1: period doublings in (a, c)"), std::string::npos)
+      << r.output;
+  const nlohmann::json j = ReadJson(json);
+  ASSERT_EQ(j["cycle_curves"].size(), 1u);
+  const nlohmann::json& curve = j["cycle_curves"][0];
+  EXPECT_EQ(curve["kind"], "PD");
+  ASSERT_GT(curve["points"].size(), 5u);
+  // The box: c within 3.9 .. 4.1, both ends on its faces.
+  EXPECT_NEAR(curve["points"].front()["c"].get<double>(), 3.9, 1e-9);
+  EXPECT_NEAR(curve["points"].back()["c"].get<double>(), 4.1, 1e-9);
+  for (const auto& end : curve["ends"]) EXPECT_EQ(end["termination"], "bound");
+  // Through the period doubling of the branch at c = 4.
+  double nearest = 1e9;
+  for (const auto& p : curve["points"])
+    if (std::abs(p["c"].get<double>() - 4.0) < nearest)
+      nearest = std::abs(p["c"].get<double>() - 4.0);
+  EXPECT_LT(nearest, 1e-12);
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("curve,kind,index,type,a,c,period,angle,", 0), 0u) << header;
+  // A second parameter that is the branch's own is refused.
+  const Result same = Bifctl("cycles " + testing::SourcePath("models/rossler.toml") +
+                             " --param a --from 0.13 --to 0.4 --curve a=0:1");
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_NE(same.output.find("the branches' own parameter"), std::string::npos) << same.output;
+}
+
 }  // namespace
 }  // namespace bifctl

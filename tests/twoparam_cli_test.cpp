@@ -175,6 +175,26 @@ TEST(TwoParameterCli, FoldOfCyclesFromTheGeneralisedHopfPoint) {
   EXPECT_LT(found, 0);
   EXPECT_NEAR(found / predicted, 1.057, 0.005);
   EXPECT_GT(fold["period"].get<double>(), 2.5);
+  // The curve of folds of cycles through it, in both parameters: one end at
+  // the GH point, where its orbits shrink to the equilibrium (the Bautin
+  // normal form: amplitude ~ sqrt(n3 - n3_GH)), the other on the face
+  // alpha = 0.05 of the box; every point on the side of the Hopf curve
+  // (alpha = 0.2753014972 for every n3) where the orbits exist, n3 above
+  // the GH point (l1 < 0, l2 > 0).
+  const json& curve = fold["curve"];
+  EXPECT_EQ(curve["kind"], "LPC");
+  ASSERT_EQ(curve["ends"].size(), 2u);
+  EXPECT_EQ(curve["ends"][0]["termination"], "reached_equilibrium");
+  EXPECT_EQ(curve["ends"][1]["termination"], "bound");
+  const json& first = curve["points"].front();
+  EXPECT_NEAR(first["alpha"].get<double>(), 0.2753014972, 1e-7);
+  EXPECT_NEAR(first["n3"].get<double>(), -1.348552864, 1e-3);
+  EXPECT_LT(first["amplitude"]["p"].get<double>(), 0.2);
+  EXPECT_NEAR(curve["points"].back()["alpha"].get<double>(), 0.05, 1e-9);
+  for (const json& p : curve["points"]) {
+    EXPECT_LT(p["alpha"].get<double>(), 0.2753014972);
+    EXPECT_GT(p["n3"].get<double>(), -1.348552864);
+  }
 }
 
 TEST(TwoParameterCli, MapOfTheBogdanovTakensNormalFormHasBothCurvesThroughTheBTPoint) {

@@ -14,6 +14,8 @@
 #include "bifctl/cli/common.hpp"
 #include "bifctl/cli/twoparam_args.hpp"
 #include "bifctl/continuation/continuation.hpp"
+#include "bifctl/cyclecurves/cycle_curve.hpp"
+#include "bifctl/io/cycle_curve_output.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/report.hpp"
 #include "bifctl/io/report_data.hpp"
@@ -27,6 +29,26 @@ namespace bifctl {
 namespace {
 
 using nlohmann::json;
+
+int FirstFold(const CycleBranch& branch) {
+  for (int i : branch.special)
+    if (branch.points[i].type == CyclePointType::kFold) return i;
+  throw NumericalError("the orbits near the GH point have no fold of cycles");
+}
+
+// The box of the fold and Hopf curves, with the steps of cycle curves.
+CycleCurveOptions LpcCurveOptions(const TwoParameterOptions& two) {
+  CycleCurveOptions o;
+  o.first_min = two.first_min;
+  o.first_max = two.first_max;
+  o.second_min = two.second_min;
+  o.second_max = two.second_max;
+  o.detect_codim2 = two.detect_codim2;
+  // Steps in the arclength of the orbits too: large orbits need long steps.
+  o.max_step = 0.2;
+  o.max_steps = 500;
+  return o;
+}
 
 class CurveCommand : public Command {
  public:
@@ -46,7 +68,8 @@ class CurveCommand : public Command {
                   "sweep towards decreasing first parameter (default: increasing)");
     cmd->add_flag("--lpc", lpc_,
                   "at each generalised Hopf point, find the fold of cycles born there (the "
-                  "orbits of a nearby Hopf point continued until they turn)");
+                  "orbits of a nearby Hopf point continued until they turn) and continue the "
+                  "curve of folds of cycles (LPC) from it in both parameters");
     cmd->add_option("--lpc-offset", lpc_offset_,
                     "distance from the GH point in the second parameter of that Hopf point "
                     "(default: 2% of the curve's extent)")
@@ -153,8 +176,10 @@ class CurveCommand : public Command {
     json curve_json = json::array();
     for (size_t k = 0; k < curves.size(); ++k)
       curve_json.push_back(ToJson(info, curves[k], labels[k]));
+    std::vector<CycleCurve> lpc_curves;
     if (lpc_) {
-      // The fold of cycles at every GH point (codim2 order as in the JSON).
+      // The fold of cycles at every GH point (codim2 order as in the JSON),
+      // and the curve of folds of cycles through it in both parameters.
       FoldOfCyclesOptions fold_options;
       fold_options.offset = lpc_offset_;
       fold_options.cycles.keep_orbits = false;
@@ -180,6 +205,21 @@ class CurveCommand : public Command {
                   "the normal form predicts {:.10g}\n",
                   first, at.first, second, at.second, second, f.second, first, f.mu_c, first,
                   f.first, f.period, f.predicted);
+              const std::string name = fmt::format("LPC curve from the GH point of {}", labels[k]);
+              try {
+                const CycleCurve lpc =
+                    ContinueCycleCurve(s.model, f.branch, FirstFold(f.branch), pair.second,
+                                       LpcCurveOptions(setup.options));
+                out << FormatCycleCurve(info, lpc, name, two_.every);
+                entry["curve"] = ToJson(info, lpc, name);
+                for (const auto& [termination, message] : lpc.ends)
+                  early = early || termination == CycleCurveTermination::kStepTooSmall;
+                lpc_curves.push_back(lpc);
+              } catch (const NumericalError& e) {
+                out << fmt::format("{}: no curve: {}\n", name, e.what());
+                entry["curve_note"] = e.what();
+                early = true;
+              }
             } else {
               entry["note"] = f.note;
               out << fmt::format("\nFold of cycles near GH ({} = {:.10g}): {}\n", second, at.second,
@@ -205,7 +245,7 @@ class CurveCommand : public Command {
                          fmt::format("curve in ({}, {})", first, second),
                          {ModelSection(info, s.at)}};
       ReportSection diagram{"two-parameter", "Two-parameter diagram", {}};
-      TwoParameterPicture picture{"", curves};
+      TwoParameterPicture picture{"", curves, lpc_curves};
       diagram.blocks.push_back(TwoParameterDiagramPlot({picture}, "two-parameter-diagram"));
       diagram.blocks.push_back(CodimTwoTable(picture));
       doc.sections.push_back(std::move(diagram));

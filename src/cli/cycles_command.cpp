@@ -10,7 +10,9 @@
 #include "bifctl/cli/branch_runner.hpp"
 #include "bifctl/cli/command.hpp"
 #include "bifctl/cli/common.hpp"
+#include "bifctl/cli/cycle_curve_runner.hpp"
 #include "bifctl/cli/cycle_runner.hpp"
+#include "bifctl/io/cycle_curve_output.hpp"
 #include "bifctl/io/cycle_json.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/report.hpp"
@@ -46,6 +48,7 @@ class CyclesCommand : public Command {
         ->excludes("--at")
         ->excludes("--hopf");
     AddCycleOptions(cmd, &cycles_);
+    AddCycleCurveOptions(cmd, &curves_);
     AddReportOption(cmd, &report_path_);
     return cmd;
   }
@@ -74,6 +77,10 @@ class CyclesCommand : public Command {
     cycles_.output_cost = kCycleOutputCosts.Of(!args_.json_path.empty(), !args_.csv_path.empty(),
                                                !report_path_.empty());
     MakeCycleOptions(cycles_, info.state_count(), from, to);
+    int second_parameter = -1;
+    CycleCurveOptions curve_options;
+    if (!curves_.range.empty())
+      curve_options = MakeCycleCurveOptions(info, curves_, parameter, from, to, &second_parameter);
     branch_.output_cost =
         kBranchOutputCosts.Of(!args_.json_path.empty(), false, !report_path_.empty());
     HopfOptions hopf_options;
@@ -162,8 +169,17 @@ class CyclesCommand : public Command {
     out << report.text;
     LabelCycleSpecialPoints(&report.json);
     j["cycle_branches"] = report.json;
+    CycleCurveReport curves;
+    if (!curves_.range.empty()) {
+      curves = ContinueCycleCurves(s.model, report.branches, second_parameter, curve_options);
+      out << curves.text;
+      j["cycle_curves"] = curves.json;
+    }
     // Written also when a branch stopped early (exit code 1 below).
-    StageOutputs(args_, j, CycleBranchesToCsv(info, report.branches), &outputs);
+    StageOutputs(args_, j,
+                 curves_.range.empty() ? CycleBranchesToCsv(info, report.branches)
+                                       : CycleCurvesToCsv(info, curves.curves, curves.labels),
+                 &outputs);
     std::string report_line;
     if (!report_path_.empty()) {
       study.cycles = report.branches;
@@ -176,6 +192,10 @@ class CyclesCommand : public Command {
     }
     outputs.Commit();
     out << report_line;
+    if (curves.failed) {
+      err << "error: a curve of cycle bifurcations could not start or stopped early (see its "
+             "message above); the points computed so far are in the output\n";
+    }
     if (report.failed) {
       err << "error: a branch of periodic orbits stopped early (see its message above); the "
              "points computed so far are in the output\n";
@@ -186,13 +206,14 @@ class CyclesCommand : public Command {
           << MemoryBudgetHint(branch_.max_memory) << "\n";
       return 1;
     }
-    return 0;
+    return curves.failed ? 1 : 0;
   }
 
  private:
   CommonArgs args_;
   BranchArgs branch_;
   CycleArgs cycles_;
+  CycleCurveArgs curves_;
   std::string hopf_label_, at_, orbit_path_, normalise_, report_path_;
 };
 

@@ -93,7 +93,7 @@ class MapCommand : public Command {
                          fmt::format("stability boundary in ({}, {})", first, second),
                          {ModelSection(info, s.at)}};
       ReportSection diagram{"two-parameter", "Stability boundary", {}};
-      TwoParameterPicture picture{"", map.curves};
+      TwoParameterPicture picture{"", map.curves, {}};
       diagram.blocks.push_back(TwoParameterDiagramPlot({picture}, "two-parameter-diagram"));
       diagram.blocks.push_back(CodimTwoTable(picture));
       doc.sections.push_back(std::move(diagram));

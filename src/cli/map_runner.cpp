@@ -168,7 +168,8 @@ ReportSection LoopMapsSection(const MapRequest& r, const std::vector<LoopMap>& m
   for (const LoopMap& m : maps) text += fmt::format(" {}: {}.", m.name, RangesText(r, m));
   s.blocks.push_back(ReportParagraph{text});
   std::vector<TwoParameterPicture> pictures;
-  for (const LoopMap& m : maps) pictures.push_back({maps.size() > 1 ? m.name : "", m.map.curves});
+  for (const LoopMap& m : maps)
+    pictures.push_back({maps.size() > 1 ? m.name : "", m.map.curves, {}});
   s.blocks.push_back(TwoParameterDiagramPlot(pictures, "two-parameter-diagram"));
   for (const TwoParameterPicture& p : pictures) s.blocks.push_back(CodimTwoTable(p));
   return s;

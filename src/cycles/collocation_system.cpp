@@ -148,8 +148,9 @@ bool CollocationSystem::FactorJacobian(const CycleState& y, CondensedSolver* sol
 }
 
 Eigen::MatrixXd CollocationSystem::PhaseRow(const PeriodicOrbit& reference) const {
-  return WithDimension(n_, [&]<int D>() {
-    const int n = D > 0 ? D : n_;
+  const int dimension = reference.dimension();
+  return WithDimension(dimension, [&]<int D>() {
+    const int n = D > 0 ? D : dimension;
     const int N = reference.ntst(), m = scheme_.ncol;
     Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, reference.node_count());
     // c_i += sum_k w_k l_i(zeta_k) u_ref'(zeta_k) h, with h u_ref' = nodes l'.
@@ -179,8 +180,9 @@ Eigen::MatrixXd CollocationSystem::PhaseRow(const PeriodicOrbit& reference) cons
 // G_ii' = sum_k w_k l_i(z_k) l_i'(z_k), the inner product is
 // sum_j h_j sum_ii' G_ii' <a_ji, b_ji'>: the row is c_ji = h_j sum_i' G_ii' d_ji'.
 Eigen::MatrixXd CollocationSystem::InnerProductRow(const PeriodicOrbit& direction) const {
-  return WithDimension(n_, [&]<int D>() {
-    const int n = D > 0 ? D : n_;
+  const int dimension = direction.dimension();
+  return WithDimension(dimension, [&]<int D>() {
+    const int n = D > 0 ? D : dimension;
     const int N = direction.ntst(), m = scheme_.ncol;
     Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n, direction.node_count());
     for (int j = 0; j < N; ++j) {
@@ -201,8 +203,9 @@ Eigen::MatrixXd CollocationSystem::InnerProductRow(const PeriodicOrbit& directio
 }
 
 double CollocationSystem::InnerProduct(const PeriodicOrbit& a, const PeriodicOrbit& b) const {
-  return WithDimension(n_, [&]<int D>() {
-    const int n = D > 0 ? D : n_;
+  const int dimension = a.dimension();
+  return WithDimension(dimension, [&]<int D>() {
+    const int n = D > 0 ? D : dimension;
     const int N = a.ntst(), m = scheme_.ncol;
     SmallBuffer<kMaxFixedDimension> buffer(n);
     double* gb = buffer.data();

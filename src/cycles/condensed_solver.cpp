@@ -68,7 +68,8 @@ double CondensedSolver::allocated_bytes() const {
                          bytes(border_fill_) + bytes(row_ready_);
   const double matrices =
       8.0 * (rhs_work_.size() + t_work_.size() + e_final_.size() + f_final_.size() +
-             g_final_.size() + final_lu_.matrixLU().size() + final_lu_.permutationP().size());
+             g_final_.size() + boundary_start_.size() + boundary_extra_.size() +
+             final_lu_.matrixLU().size() + final_lu_.permutationP().size());
   return vectors + matrices;
 }
 
@@ -363,6 +364,11 @@ void CondensedSolver::SetBorderRow(int b, const Eigen::MatrixXd& coefficients) {
   });
 }
 
+void CondensedSolver::SetBoundary(const Eigen::MatrixXd& start, const Eigen::MatrixXd& extra) {
+  boundary_start_ = start;
+  boundary_extra_ = extra;
+}
+
 bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
   bordered_ = false;
   if (!factored_) return false;
@@ -374,8 +380,13 @@ bool CondensedSolver::FinishBorders(const Eigen::MatrixXd& border_extra) {
   K.block(0, 0, n, n) = e_final_;
   K.block(0, n, n, n) = f_final_;
   K.block(0, 2 * n, n, e) = g_final_;
-  K.block(n, 0, n, n) = -Eigen::MatrixXd::Identity(n, n);
+  if (boundary_start_.size() == 0) {
+    K.block(n, 0, n, n) = -Eigen::MatrixXd::Identity(n, n);
+  } else {
+    K.block(n, 0, n, n) = boundary_start_;
+  }
   K.block(n, n, n, n) = Eigen::MatrixXd::Identity(n, n);
+  if (boundary_extra_.size() != 0) K.block(n, 2 * n, n, e) = boundary_extra_;
   for (int b = 0; b < e; ++b) {
     for (int q = 0; q < n; ++q) {
       K(2 * n + b, q) = border_start_[b * n + q];

@@ -39,21 +39,19 @@ std::optional<CyclePointType> CyclePointTypeFromString(const std::string& s) {
 
 namespace {
 
-double ShiftedProduct(const FloquetMultipliers& m, double shift) {
+double ShiftedProduct(const Eigen::VectorXcd& mu, double shift) {
   std::complex<double> product = 1.0;
-  const Eigen::VectorXcd mu = m.Nontrivial();
   for (int i = 0; i < mu.size(); ++i) product *= (mu[i] + shift) / (1.0 + std::abs(mu[i]));
   return product.real();
 }
 
 }  // namespace
 
-double BranchPointTest(const FloquetMultipliers& m) { return ShiftedProduct(m, -1.0); }
-double PeriodDoublingTest(const FloquetMultipliers& m) { return ShiftedProduct(m, 1.0); }
+double BranchPointTest(const Eigen::VectorXcd& mu) { return ShiftedProduct(mu, -1.0); }
+double PeriodDoublingTest(const Eigen::VectorXcd& mu) { return ShiftedProduct(mu, 1.0); }
 
-double NeimarkSackerTest(const FloquetMultipliers& m) {
+double NeimarkSackerTest(const Eigen::VectorXcd& mu) {
   std::complex<double> product = 1.0;
-  const Eigen::VectorXcd mu = m.Nontrivial();
   for (int i = 0; i < mu.size(); ++i) {
     for (int j = i + 1; j < mu.size(); ++j) {
       const std::complex<double> p = mu[i] * mu[j];
@@ -62,6 +60,12 @@ double NeimarkSackerTest(const FloquetMultipliers& m) {
   }
   return product.real();
 }
+
+double BranchPointTest(const FloquetMultipliers& m) { return BranchPointTest(m.Nontrivial()); }
+double PeriodDoublingTest(const FloquetMultipliers& m) {
+  return PeriodDoublingTest(m.Nontrivial());
+}
+double NeimarkSackerTest(const FloquetMultipliers& m) { return NeimarkSackerTest(m.Nontrivial()); }
 
 bool HasUnitCirclePair(const FloquetMultipliers& m, double tolerance) {
   const Eigen::VectorXcd mu = m.Nontrivial();

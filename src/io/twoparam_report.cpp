@@ -89,6 +89,40 @@ ReportPlot TwoParameterDiagramPlot(const std::vector<TwoParameterPicture>& pictu
         codim_text.push_back(text);
       }
     }
+    for (const CycleCurve& curve : picture.cycle_curves) {
+      const bool fold = curve.kind == CycleBifurcationKind::kFold;
+      const bool doubling = curve.kind == CycleBifurcationKind::kPeriodDoubling;
+      const char* colour = fold ? "#7b3294" : doubling ? "#a6611a" : "#018571";
+      const std::string words = fold       ? "folds of cycles (LPC)"
+                                : doubling ? "period doublings (PD)"
+                                           : "Neimark-Sacker (NS)";
+      json x = json::array(), y = json::array();
+      for (const CycleCurvePoint& p : curve.points) {
+        x.push_back(p.first);
+        y.push_back(p.second);
+      }
+      first = curve.first_name;
+      second = curve.second_name;
+      plot.traces.push_back(
+          {{"type", "scatter"},
+           {"mode", "lines"},
+           {"name", EscapeHtml(Prefixed(picture.name, words))},
+           {"x", x},
+           {"y", y},
+           {"line", {{"color", colour}, {"width", 2.5}, {"dash", "dashdot"}}},
+           {"hovertemplate", EscapeHtml(curve.first_name) + " = %{x:.6g}<br>" +
+                                 EscapeHtml(curve.second_name) + " = %{y:.6g}<extra>" +
+                                 EscapeHtml(words) + "</extra>"}});
+      for (const CycleCodimTwoPoint& c : curve.codim2) {
+        const CycleCurvePoint& p = curve.points[c.index];
+        codim_x.push_back(p.first);
+        codim_y.push_back(p.second);
+        codim_text.push_back(fmt::format("{} on the {} curve<br>{} = {:.10g}<br>{} = {:.10g}",
+                                         ToString(c.type), ToString(curve.kind),
+                                         EscapeHtml(curve.first_name), p.first,
+                                         EscapeHtml(curve.second_name), p.second));
+      }
+    }
     if (!codim_x.empty()) {
       plot.traces.push_back(
           {{"type", "scatter"},
@@ -109,7 +143,10 @@ ReportPlot TwoParameterDiagramPlot(const std::vector<TwoParameterPicture>& pictu
       "Curves of Hopf points and folds in the plane of the two parameters: where the equilibrium "
       "loses stability through a supercritical Hopf point (small stable orbits: safe, solid "
       "green), a subcritical one (dangerous, dashed red) or a fold (blue); grey stretches are no "
-      "stability boundary (other eigenvalues are unstable there) or neutral saddles. Diamonds "
+      "stability boundary (other eigenvalues are unstable there) or neutral saddles. Dash-dotted "
+      "lines, where drawn, are curves of cycle bifurcations: folds of cycles (purple; with a "
+      "dangerous Hopf stretch they bound the region where a large orbit coexists with the "
+      "stable equilibrium), period doublings (brown), Neimark-Sacker points (teal). Diamonds "
       "mark the codimension-two points; hover for their coefficients.";
   return plot;
 }

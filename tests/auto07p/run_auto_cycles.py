@@ -14,7 +14,11 @@ three runs chained by restart files:
   2. IPS = 2: the periodic orbits from that HB (IRS = its label), with UZ
      points at the --uzr values;
   3. with --pd-switch, IPS = 2, ISW = -1 from the first period doubling of
-     run 2 (the doubled branch, with twice the NTST).
+     run 2 (the doubled branch, with twice the NTST);
+  4-6. with --curve PAR2 TYPE V1,V2,..., IPS = 2, ISW = 2 from the first
+     TYPE (LP or PD) point of run 2: the curve of that cycle bifurcation in
+     (PAR(1), PAR(PAR2)) (see run_curve), with UZ points where PAR(PAR2)
+     takes the values, within their range.
 --set adds AUTO constants to every run (after the defaults below, so they
 override them). MODEL is hp115 (the equations of run_auto.py's hp115.f90), hopf_quintic,
 rossler or ab; the constants of each run are in MODELS below.
@@ -29,6 +33,7 @@ Output, one record a line, fields separated by spaces:
   node T U1 .. UN                     each UZ solution of runs 2 and 3 with
                                       its NTPL = NTST NCOL + 1 mesh nodes
                                       (T in [0, 1], scaled time)
+  curve RUN TYPE PAR1 PAR2 PERIOD     each labelled point of runs 5 and 6
   time RUN SECONDS                    wall time of each AUTO run
 Exit status: 0 on success, 77 if AUTO-07p is not available, 1 on failure.
 """
@@ -149,6 +154,7 @@ def main(argv):
              "[--ntst N] [--keep DIR]; MODEL one of %s" % ", ".join(MODELS))
     model = MODELS[argv[0]]
     uzr, keep, pd_switch, ntst = [], None, False, model["ntst"]
+    curve = None
     k = 1
     while k < len(argv):
         if argv[k] == "--uzr":
@@ -163,6 +169,10 @@ def main(argv):
         elif argv[k] == "--set":
             OVERRIDES.append(argv[k + 1])
             k += 2
+        elif argv[k] == "--curve":
+            curve = (int(argv[k + 1]), argv[k + 2],
+                     [float(v) for v in argv[k + 3].split(",") if v])
+            k += 4
         elif argv[k] == "--pd-switch":
             pd_switch = True
             k += 1
@@ -221,10 +231,53 @@ def main(argv):
                                 model["cycles"], uz)).replace(
                                     "ISW = 1", "ISW = -1")
                 runs.append(("3", constants))
+            if curve and name == "2":
+                run_curve(work, executable, base, ntst, solutions, curve)
     finally:
         if not keep:
             shutil.rmtree(work, ignore_errors=True)
     return 0
+
+
+def run_curve(work, executable, base, ntst, solutions, curve):
+    """Runs 4 to 6: the curve of the first LP or PD point of run 2.
+
+    AUTO-07p 0.9.2 continues such a curve in two runs: ISW = 2 from the
+    point generates the extended system's starting data (five steps at
+    fixed parameters, ending in an EP label), and a second run from that EP
+    label continues it; here twice, DS = +- (both ways), 150 steps each.
+    """
+    second, kind, values = curve
+    code = {"LP": 5, "PD": 7}[kind]
+    start = [s for s in solutions if s["type"] == code]
+    if not start:
+        fail("no %s point on the orbit branch to continue" % kind)
+    shutil.copy(os.path.join(work, "fort.8"), os.path.join(work, "fort.3"))
+    common = ("%s, IPS = 2, ISP = 2, NTST = %d, ICP = [1, %d, 11], DSMAX = 0.02"
+              % (base.replace("ISW = 1", "ISW = 2"), ntst, second))
+    generated, seconds = run_once(
+        work, executable, "%s, IRS = %d, DS = 0.005" % (common, start[0]["label"]), "4")
+    print("time 4 %.6f" % seconds)
+    # Types on a curve of special points are 10 ITPST + ITP (59: an end
+    # point of a curve of folds).
+    ends = [s for s in generated if abs(s["type"]) % 10 == 9]
+    if not ends:
+        fail("AUTO generated no starting data for the %s curve" % kind)
+    restart = os.path.join(work, "fort.3.curve")
+    shutil.copy(os.path.join(work, "fort.8"), restart)
+    uz = "UZR = {%d: [%s]}" % (second, ", ".join("%.17g" % v for v in values))
+    for name, ds in (("5", 0.005), ("6", -0.005)):
+        shutil.copy(restart, os.path.join(work, "fort.3"))
+        points, seconds = run_once(
+            work, executable, "%s, IRS = %d, DS = %g, NMX = 150, %s"
+            % (common, ends[-1]["label"], ds, uz), name)
+        print("time %s %.6f" % (name, seconds))
+        for c in points:
+            t = c["type"]
+            t = t % 10 if t > 0 else -((-t) % 10)
+            print("curve %s %s %.17g %.17g %.17g" % (
+                name, TYPE_NAMES.get(t, str(c["type"])), c["par"][0],
+                c["par"][second - 1], c["par"][10]))
 
 
 def report(run, solutions):

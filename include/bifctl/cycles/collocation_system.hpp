@@ -59,6 +59,8 @@ class CollocationSystem {
   Eigen::MatrixXd PhaseRow(const PeriodicOrbit& reference) const;
   Eigen::MatrixXd InnerProductRow(const PeriodicOrbit& direction) const;
   // int_0^1 a(s).b(s) ds, exact for the piecewise polynomials (same mesh).
+  // These three work on orbits of any dimension (the extended problems of
+  // cycle bifurcation curves stack eigenfunctions under the orbit).
   double InnerProduct(const PeriodicOrbit& a, const PeriodicOrbit& b) const;
 
  private:

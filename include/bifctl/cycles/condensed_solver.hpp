@@ -64,6 +64,13 @@ class CondensedSolver {
   // Both condensation stages. False when a pivot vanishes (singular).
   bool Factor();
 
+  // The boundary rows, start x_0 + x_NTST + extra p = r (n x n and n x e):
+  // by default start = -I and extra = 0, periodicity. Antiperiodic or
+  // rotated boundary conditions (the eigenfunctions of the curves of
+  // period doublings and Neimark-Sacker points) set their own. Call before
+  // SetBorders / FinishBorders; they stay until changed.
+  void SetBoundary(const Eigen::MatrixXd& start, const Eigen::MatrixXd& extra);
+
   // Border rows: border_nodes[b] is n x node_count() (the coefficient of each
   // node), border_extra is e x e. Call after Factor(); false if the final
   // system is singular.
@@ -123,6 +130,8 @@ class CondensedSolver {
   std::vector<double> stage2_tau_;
   std::vector<double> stage2_inverse_;  // 1 / R(c, c)
   Eigen::MatrixXd e_final_, f_final_, g_final_;
+  // SetBoundary's matrices; empty: periodicity.
+  Eigen::MatrixXd boundary_start_, boundary_extra_;
   // Border condensation.
   std::vector<double> border_interval_;  // ntst x (e x interior_)
   std::vector<double> border_mesh_;      // ntst x (e x n), V_k = beta_k R^-1

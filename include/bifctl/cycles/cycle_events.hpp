@@ -35,6 +35,11 @@ std::optional<CyclePointType> CyclePointTypeFromString(const std::string& s);
 double BranchPointTest(const FloquetMultipliers& m);
 double PeriodDoublingTest(const FloquetMultipliers& m);
 double NeimarkSackerTest(const FloquetMultipliers& m);
+// The same on a given set of multipliers (on curves of cycle bifurcations:
+// those left once the curve's critical ones are set aside).
+double BranchPointTest(const Eigen::VectorXcd& multipliers);
+double PeriodDoublingTest(const Eigen::VectorXcd& multipliers);
+double NeimarkSackerTest(const Eigen::VectorXcd& multipliers);
 
 // True when a nontrivial complex pair lies within `tolerance` of the unit
 // circle (Im mu > tolerance): a genuine Neimark-Sacker point.
