@@ -101,9 +101,9 @@ case "$mode" in
       ASAN_OPTIONS=detect_leaks=1 \
       UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --output-on-failure -j"$(nproc)")
-    # The three fuzz targets, 30 s each on their seed corpora (about 5
-    # minutes with their build on 2 cores).
-    bash fuzz/run.sh "$build_dir/fuzz" 30
+    # The four fuzz targets, 10 s each on their seed corpora (with their
+    # build about 4 minutes on 2 cores; longer runs: docs/fuzzing.md).
+    bash fuzz/run.sh "$build_dir/fuzz" 10
     ;;
   *)
     echo "usage: bash scripts/bootstrap.sh [main|test]" >&2

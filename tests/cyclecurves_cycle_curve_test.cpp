@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "bifctl/bifurcation/hopf.hpp"
@@ -91,6 +92,33 @@ Z1 = "l*Z1 - omega*Z2"
 Z2 = "omega*Z1 + l*Z2"
 )toml";
 
+// kFocusOrbit with a third transverse direction, Z3' = (m2 - 1) + Z3^2: the
+// orbit sits at Z3 = -sqrt(1 - m2) (stable in Z3) or +sqrt(1 - m2), and the
+// two meet in a fold of cycles at m2 = 1 (multiplier exp(4 pi Z3) = 1). The
+// NS curve m1 = m2^2 runs into it: a fold-Neimark-Sacker point (LPNS) at
+// (1, 1), where it turns back on the other orbits.
+constexpr const char* kFocusFoldOrbit = R"toml(
+[states]
+X = 1.0
+Y = 0.0
+Z1 = 0.0
+Z2 = 0.0
+Z3 = 0.0
+[parameters]
+m1 = 0.0
+m2 = 0.7
+[definitions]
+rho = "sqrt(X^2 + Y^2)"
+l = "m1 - m2^2"
+omega = "0.2 + 0.1*m2"
+[equations]
+X = "X*(1 - rho) - Y"
+Y = "Y*(1 - rho) + X"
+Z1 = "l*Z1 - omega*Z2"
+Z2 = "omega*Z1 + l*Z2"
+Z3 = "(m2 - 1) + Z3^2"
+)toml";
+
 // The unit circle of period 2 pi, X = cos 2 pi s, Y = sin 2 pi s.
 PeriodicOrbit UnitCircle(int dimension, int ntst, int ncol) {
   PeriodicOrbit o;
@@ -136,6 +164,7 @@ TEST(CycleCurve, BautinFoldsOfCyclesInClosedForm) {
   options.first_min = -1, options.first_max = 1;
   options.second_min = 0.1, options.second_max = 1.2;
   options.max_step = 0.05;
+  options.second_values = {0.3, 1.0};  // on both sides of the start, c = 0.5
   const CycleCurve curve = ContinueCycleCurve(model, branch, fold, 1, options);
   EXPECT_EQ(curve.kind, CycleBifurcationKind::kFold);
   ASSERT_GT(curve.points.size(), 15u);
@@ -152,9 +181,19 @@ TEST(CycleCurve, BautinFoldsOfCyclesInClosedForm) {
     ASSERT_EQ(p.multipliers.values.size(), 2);
     EXPECT_NEAR(std::abs(p.multipliers.Nontrivial()[0] - 1.0), 0.0, 1e-5);
   }
-  EXPECT_TRUE(curve.codim2.empty());
+  // The user values, located on the curve, with their orbits.
+  std::vector<double> located;
+  for (const CycleCurvePoint& p : curve.points) {
+    if (!p.user_value) continue;
+    located.push_back(p.second);
+    EXPECT_NEAR(p.first, -p.second * p.second / 4, 1e-9);
+    ASSERT_TRUE(p.orbit.has_value());
+    EXPECT_EQ(p.orbit->dimension(), 2);
+  }
+  ASSERT_EQ(located.size(), 2u);
+  EXPECT_NEAR(located[0], 0.3, 1e-9);
+  EXPECT_NEAR(located[1], 1.0, 1e-9);
   ASSERT_TRUE(curve.points.front().orbit.has_value());
-  EXPECT_EQ(curve.points.front().orbit->dimension(), 2);
 }
 
 TEST(CycleCurve, PeriodDoublingCurveAndTheOneToTwoResonance) {
@@ -178,6 +217,10 @@ TEST(CycleCurve, PeriodDoublingCurveAndTheOneToTwoResonance) {
     EXPECT_NEAR(p.first, PeriodDoublingM1(p.second, -0.04), 1e-8) << "at m2 = " << p.second;
     EXPECT_NEAR(p.period, 2 * pi, 1e-8);
   }
+  for (const auto& c : curve.codim2)
+    std::printf("  %s at (%.10g, %.10g)%s %s\n", ToString(c.type).c_str(),
+                curve.points[c.index].first, curve.points[c.index].second,
+                c.located ? "" : " (not located)", c.note.c_str());
   ASSERT_EQ(curve.codim2.size(), 1u);
   const CycleCodimTwoPoint& r2 = curve.codim2[0];
   EXPECT_EQ(r2.type, CycleCodimTwoType::kResonance12);
@@ -242,6 +285,52 @@ TEST(CycleCurve, NeimarkSackerCurveWithItsResonances) {
   EXPECT_NEAR(curve.points[curve.codim2[0].index].second, 0.5, 1e-6);
   EXPECT_EQ(curve.codim2[1].type, CycleCodimTwoType::kResonance13);
   EXPECT_NEAR(curve.points[curve.codim2[1].index].second, 4.0 / 3.0, 1e-6);
+}
+
+// Started at m2 = 0.7, the NS curve meets R4 (theta = pi / 2, m2 = 0.5) on
+// its backward half, the fold of the orbits at m2 = 1 (LPNS) on its forward
+// half, and R4 again on the other orbits after the turn.
+TEST(CycleCurve, NeimarkSackerCurveThroughAFoldOfItsOrbits) {
+  auto model = testing::ModelFromText(kFocusFoldOrbit);
+  const CycleOptions o = Sweep(0.3, 0.6);
+  OperatingPoint at = DefaultsWith(*model, "m1", 0.3);
+  PeriodicOrbit circle = UnitCircle(5, 40, 4);
+  circle.nodes.row(4).setConstant(-std::sqrt(0.3));
+  const CycleBranch branch = ContinueCycles(model, at, 0, StartFromOrbit(at, 0, circle, o), o);
+  const int ns = FirstOfType(branch, CyclePointType::kNeimarkSacker);
+  ASSERT_GE(ns, 0);
+  EXPECT_NEAR(branch.points[ns].parameter, 0.49, 1e-7);
+
+  CycleCurveOptions options;
+  options.first_min = -1, options.first_max = 3;
+  options.second_min = 0.3, options.second_max = 1.5;
+  options.max_step = 0.05;
+  const CycleCurve curve = ContinueCycleCurve(model, branch, ns, 1, options);
+  for (const CycleCurvePoint& p : curve.points) {
+    EXPECT_NEAR(p.first, p.second * p.second, 1e-8) << "at m2 = " << p.second;
+    EXPECT_NEAR(p.theta, 2 * pi * (0.2 + 0.1 * p.second), 1e-8);
+  }
+  for (const auto& c : curve.codim2)
+    std::printf("  %s at (%.10g, %.10g)%s %s\n", ToString(c.type).c_str(),
+                curve.points[c.index].first, curve.points[c.index].second,
+                c.located ? "" : " (not located)", c.note.c_str());
+  for (const auto& e : curve.ends) std::printf("  end: %s\n", e.second.c_str());
+  ASSERT_EQ(curve.codim2.size(), 3u);
+  const int start = [&] {
+    for (size_t i = 0; i < curve.points.size(); ++i)
+      if (curve.points[i].arclength == 0.0) return static_cast<int>(i);
+    return -1;
+  }();
+  ASSERT_GT(start, 0);
+  EXPECT_EQ(curve.codim2[0].type, CycleCodimTwoType::kResonance14);
+  EXPECT_LT(curve.codim2[0].index, start);  // on the backward half
+  EXPECT_NEAR(curve.points[curve.codim2[0].index].second, 0.5, 1e-6);
+  EXPECT_EQ(curve.codim2[1].type, CycleCodimTwoType::kFoldNeimarkSacker);
+  EXPECT_NEAR(curve.points[curve.codim2[1].index].second, 1.0, 1e-6);
+  EXPECT_NEAR(curve.points[curve.codim2[1].index].first, 1.0, 1e-6);
+  EXPECT_EQ(curve.codim2[2].type, CycleCodimTwoType::kResonance14);
+  EXPECT_NEAR(curve.points[curve.codim2[2].index].second, 0.5, 1e-6);
+  for (const CycleCodimTwoPoint& c : curve.codim2) EXPECT_TRUE(c.located) << c.note;
 }
 
 TEST(CycleCurve, StartsOnlyFromCycleBifurcations) {

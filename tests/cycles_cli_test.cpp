@@ -177,12 +177,19 @@ TEST(CyclesCli, CurvesOfCycleBifurcationsInTwoParameters) {
   EXPECT_NEAR(curve["points"].front()["c"].get<double>(), 3.9, 1e-9);
   EXPECT_NEAR(curve["points"].back()["c"].get<double>(), 4.1, 1e-9);
   for (const auto& end : curve["ends"]) EXPECT_EQ(end["termination"], "bound");
-  // Through the period doubling of the branch at c = 4.
-  double nearest = 1e9;
-  for (const auto& p : curve["points"])
-    if (std::abs(p["c"].get<double>() - 4.0) < nearest)
-      nearest = std::abs(p["c"].get<double>() - 4.0);
-  EXPECT_LT(nearest, 1e-12);
+  // Through the period doubling of the branch (c = 4): the curve's point
+  // there, corrected on the PD system, at the branch's located PD.
+  double branch_pd = 0.0;
+  for (const auto& sp : j["cycle_branches"][0]["special_points"])
+    if (sp["type"] == "PD") branch_pd = sp["parameter"].get<double>();
+  int at_start = 0;
+  for (const auto& p : curve["points"]) {
+    if (p["c"].get<double>() != 4.0) continue;
+    ++at_start;
+    EXPECT_NEAR(p["a"].get<double>(), branch_pd, 1e-8);
+    EXPECT_LT(p["normal_form"]["c"].get<double>(), 0.0);  // supercritical
+  }
+  EXPECT_EQ(at_start, 1);
   std::ifstream in(csv);
   std::string header;
   std::getline(in, header);

@@ -156,8 +156,10 @@ TEST(TwoParameterCli, DesignAndReportMapOpenAndClosedLoopSideBySide) {
 // (FoldOfCyclesNearGH.Hp115 shows that this error vanishes linearly).
 TEST(TwoParameterCli, FoldOfCyclesFromTheGeneralisedHopfPoint) {
   const std::string json_path = TempPath("hp115-lpc.json");
+  // alpha from 0.2 (not 0.05): the LPC curve's orbits grow to amplitudes of
+  // 100 towards alpha = 0.05, four times the points.
   const auto r = RunBifctl(
-      "curve hp115 --params alpha,n3 --range alpha=0.05:0.6 --range n3=-10:5 --set alpha=0.05 "
+      "curve hp115 --params alpha,n3 --range alpha=0.2:0.6 --range n3=-10:5 --set alpha=0.2 "
       "--lpc --lpc-offset 0.05 --json " +
       json_path);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -178,7 +180,7 @@ TEST(TwoParameterCli, FoldOfCyclesFromTheGeneralisedHopfPoint) {
   // The curve of folds of cycles through it, in both parameters: one end at
   // the GH point, where its orbits shrink to the equilibrium (the Bautin
   // normal form: amplitude ~ sqrt(n3 - n3_GH)), the other on the face
-  // alpha = 0.05 of the box; every point on the side of the Hopf curve
+  // alpha = 0.2 of the box; every point on the side of the Hopf curve
   // (alpha = 0.2753014972 for every n3) where the orbits exist, n3 above
   // the GH point (l1 < 0, l2 > 0).
   const json& curve = fold["curve"];
@@ -190,7 +192,7 @@ TEST(TwoParameterCli, FoldOfCyclesFromTheGeneralisedHopfPoint) {
   EXPECT_NEAR(first["alpha"].get<double>(), 0.2753014972, 1e-7);
   EXPECT_NEAR(first["n3"].get<double>(), -1.348552864, 1e-3);
   EXPECT_LT(first["amplitude"]["p"].get<double>(), 0.2);
-  EXPECT_NEAR(curve["points"].back()["alpha"].get<double>(), 0.05, 1e-9);
+  EXPECT_NEAR(curve["points"].back()["alpha"].get<double>(), 0.2, 1e-9);
   for (const json& p : curve["points"]) {
     EXPECT_LT(p["alpha"].get<double>(), 0.2753014972);
     EXPECT_GT(p["n3"].get<double>(), -1.348552864);

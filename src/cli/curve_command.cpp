@@ -219,6 +219,12 @@ class CurveCommand : public Command {
                 out << fmt::format("{}: no curve: {}\n", name, e.what());
                 entry["curve_note"] = e.what();
                 early = true;
+              } catch (const InputError& e) {
+                // The fold found is not one the curve can start from (the
+                // curves above are kept and written).
+                out << fmt::format("{}: no curve: {}\n", name, e.what());
+                entry["curve_note"] = e.what();
+                early = true;
               }
             } else {
               entry["note"] = f.note;

@@ -51,6 +51,10 @@ std::string ToString(CycleCodimTwoType t) {
       return "PDNS";
     case CycleCodimTwoType::kDoubleNeimarkSacker:
       return "NSNS";
+    case CycleCodimTwoType::kGeneralisedPeriodDoubling:
+      return "GPD";
+    case CycleCodimTwoType::kChenciner:
+      return "CH";
   }
   return "?";
 }
@@ -222,35 +226,50 @@ std::vector<CycleCodimTwoType> TestTypes(CycleBifurcationKind kind) {
     case CycleBifurcationKind::kFold:
       return {T::kFoldFlip, T::kFoldNeimarkSacker, T::kResonance11};
     case CycleBifurcationKind::kPeriodDoubling:
-      return {T::kResonance12, T::kFoldFlip, T::kFlipNeimarkSacker};
+      return {T::kResonance12, T::kFoldFlip, T::kFlipNeimarkSacker, T::kGeneralisedPeriodDoubling};
     case CycleBifurcationKind::kNeimarkSacker:
       return {T::kResonance11,       T::kResonance13,       T::kResonance14,
-              T::kFoldNeimarkSacker, T::kFlipNeimarkSacker, T::kDoubleNeimarkSacker};
+              T::kFoldNeimarkSacker, T::kFlipNeimarkSacker, T::kDoubleNeimarkSacker,
+              T::kChenciner};
   }
   return {};
 }
 
-std::vector<double> TestValues(CycleBifurcationKind kind, const FloquetMultipliers& m,
-                               double theta) {
+std::vector<double> TestValues(CycleBifurcationKind kind, const FloquetMultipliers& m, double theta,
+                               const CycleCurvePoint& point) {
   const Eigen::VectorXcd mu = m.Nontrivial();
   const Eigen::VectorXcd rest = Remaining(mu, CriticalMultipliers(kind, mu, theta));
   switch (kind) {
     case CycleBifurcationKind::kFold:
       return {PeriodDoublingTest(rest), NeimarkSackerTest(rest), BranchPointTest(rest)};
     case CycleBifurcationKind::kPeriodDoubling:
-      return {PeriodDoublingTest(rest), BranchPointTest(rest), NeimarkSackerTest(rest)};
+      return {PeriodDoublingTest(rest), BranchPointTest(rest), NeimarkSackerTest(rest),
+              point.period_doubling ? point.period_doubling->c : std::nan("")};
     case CycleBifurcationKind::kNeimarkSacker:
-      return {std::sin(theta),       std::cos(theta) + 0.5,    std::cos(theta),
-              BranchPointTest(rest), PeriodDoublingTest(rest), NeimarkSackerTest(rest)};
+      return {std::sin(theta),
+              std::cos(theta) + 0.5,
+              std::cos(theta),
+              BranchPointTest(rest),
+              PeriodDoublingTest(rest),
+              NeimarkSackerTest(rest),
+              point.neimark_sacker ? point.neimark_sacker->d.real() : std::nan("")};
   }
   return {};
 }
 
-// Whether the tests mark a genuine point: the Neimark-Sacker products also
-// vanish at neutral saddles (real mu_i mu_j = 1).
-bool NeedsUnitCirclePair(CycleCodimTwoType t) {
-  return t == CycleCodimTwoType::kFoldNeimarkSacker || t == CycleCodimTwoType::kFlipNeimarkSacker ||
-         t == CycleCodimTwoType::kDoubleNeimarkSacker;
+// Whether test `index` is a product over pairs (NeimarkSackerTest), which
+// also vanishes at neutral saddles (real mu_i mu_j = 1): its zero marks a
+// point only with a pair on the unit circle among the remaining multipliers.
+bool IsPairTest(CycleBifurcationKind kind, size_t index) {
+  switch (kind) {
+    case CycleBifurcationKind::kFold:
+      return index == 1;
+    case CycleBifurcationKind::kPeriodDoubling:
+      return index == 2;
+    case CycleBifurcationKind::kNeimarkSacker:
+      return index == 5;
+  }
+  return false;
 }
 
 struct Accepted {
@@ -282,7 +301,16 @@ class OneWay {
       p.multipliers =
           ComputeFloquetMultipliers(orbit_solver_.monodromy_left(), orbit_solver_.monodromy_right(),
                                     options_.multiplier_tolerance, &f0);
-      p.tests = TestValues(system_.kind(), p.multipliers, y.theta);
+      try {
+        if (system_.kind() == CycleBifurcationKind::kPeriodDoubling)
+          p.period_doubling = ComputePeriodDoublingNormalForm(system_.model(), base, u);
+        if (system_.kind() == CycleBifurcationKind::kNeimarkSacker)
+          p.neimark_sacker = ComputeNeimarkSackerNormalForm(system_.model(), base, u);
+      } catch (const NumericalError&) {
+        // No coefficient here (e.g. at a strong resonance): the GPD or CH
+        // test is undefined (NaN) at this point.
+      }
+      p.tests = TestValues(system_.kind(), p.multipliers, y.theta, p);
     }
     return p;
   }
@@ -348,11 +376,15 @@ class OneWay {
         });
         Accepted last = crossing ? *crossing : next;
         if (last.point.tests.empty()) last.point.tests = current.point.tests;
-        InsertBetween(current, last, ds, types, points, events);
+        InsertBetween(current, last, last.point.arclength - current.point.arclength, types, points,
+                      events);
         points->push_back(last);
         *end = {CycleCurveTermination::kBound,
-                fmt::format("left the box of ({}, {}) at ({:.10g}, {:.10g})", curve->first_name,
-                            curve->second_name, last.y.first, last.y.second)};
+                fmt::format("left the box of ({}, {}) at ({:.10g}, {:.10g}){}", curve->first_name,
+                            curve->second_name, last.y.first, last.y.second,
+                            crossing ? ""
+                                     : " (the crossing of the face was not located: this last "
+                                       "point lies outside the box)")};
         return;
       }
       InsertBetween(current, next, ds, types, points, events);
@@ -380,7 +412,8 @@ class OneWay {
           std::hypot(current.y.first - start.y.first, current.y.second - start.y.second) <
               0.5 * ds &&
           std::abs(current.y.orbit.period - start.y.orbit.period) <
-              1e-4 * (1.0 + start.y.orbit.period)) {
+              1e-4 * (1.0 + start.y.orbit.period) &&
+          SameOrbit(current.point.measures, start.point.measures)) {
         *end = {CycleCurveTermination::kClosed, "the curve came back to its first point"};
         return;
       }
@@ -436,8 +469,9 @@ class OneWay {
     Accepted best{yb, from.t, pb};
     int side = 0;
     for (int k = 0; k < 40 && std::abs(b - a) > options_.locate_tolerance * ds; ++k) {
+      // The bracket is [min(a, b), max(a, b)]: after a swap a lies beyond b.
       double sigma = b - gb * (b - a) / (gb - ga);
-      if (!(sigma > a && sigma < b)) sigma = 0.5 * (a + b);
+      if (!(sigma > std::min(a, b) && sigma < std::max(a, b))) sigma = 0.5 * (a + b);
       CycleCurveState y = Combine(from.y, sigma, from.t);
       if (!solver_.Correct(&y, from.y, from.t, sigma, &iterations)) {
         sigma = 0.5 * (a + b);
@@ -446,6 +480,9 @@ class OneWay {
       }
       CycleCurvePoint p = Measure(y, from.point.arclength + sigma, from.point.step + 1);
       const double gs = g(y, p);
+      // A test function undefined inside the bracket (multipliers not
+      // computed) locates nothing.
+      if (!std::isfinite(gs)) return std::nullopt;
       best = {y, from.t, p};
       if (gs == 0.0) break;
       if (gs * gb < 0) {
@@ -504,6 +541,25 @@ class OneWay {
     }
   }
 
+  // The same orbit whatever its phase: every state's range agrees (the
+  // other orbits through the same parameters, e.g. after a fold of the
+  // orbits, have other ranges).
+  static bool SameOrbit(const OrbitMeasures& a, const OrbitMeasures& b) {
+    if (a.minimum.size() != b.minimum.size()) return false;
+    for (int k = 0; k < a.minimum.size(); ++k) {
+      const double tolerance = 1e-4 * (1.0 + std::abs(b.minimum[k]) + std::abs(b.maximum[k]));
+      if (std::abs(a.minimum[k] - b.minimum[k]) > tolerance ||
+          std::abs(a.maximum[k] - b.maximum[k]) > tolerance)
+        return false;
+    }
+    return true;
+  }
+
+  template <class NormalForm>
+  static bool Degenerate(const std::optional<NormalForm>& nf) {
+    return !nf || nf->degenerate();
+  }
+
   void DetectEvents(const Accepted& from, const Accepted& to, double ds,
                     const std::vector<CycleCodimTwoType>& types, Found* found) {
     if (!options_.detect_codim2) return;
@@ -512,6 +568,15 @@ class OneWay {
     if (t0.size() != types.size() || t1.size() != types.size()) return;
     for (size_t i = 0; i < types.size(); ++i) {
       if (!(t0[i] * t1[i] < 0)) continue;
+      // A normal-form coefficient that is zero within rounding at both ends
+      // (identically zero, as on a linear transverse dynamics) changes sign
+      // by noise: no GPD or CH point.
+      if (types[i] == CycleCodimTwoType::kGeneralisedPeriodDoubling &&
+          Degenerate(from.point.period_doubling) && Degenerate(to.point.period_doubling))
+        continue;
+      if (types[i] == CycleCodimTwoType::kChenciner && Degenerate(from.point.neimark_sacker) &&
+          Degenerate(to.point.neimark_sacker))
+        continue;
       auto located = Locate(from, ds, [&](const CycleCurveState&, const CycleCurvePoint& p) {
         return p.tests.size() == types.size() ? p.tests[i] : std::nan("");
       });
@@ -527,11 +592,16 @@ class OneWay {
                          from.y.first, from.y.second, to.y.first, to.y.second)});
         continue;
       }
+      // A sign change through a pole is no zero (c of the PD normal form at a
+      // 1:2 resonance, where v* becomes orthogonal to v).
+      const double g_located =
+          located->point.tests.size() == types.size() ? located->point.tests[i] : std::nan("");
+      if (!(std::abs(g_located) <= 1e-6 * (std::abs(t0[i]) + std::abs(t1[i])))) continue;
       CycleCodimTwoType type = types[i];
       if (system_.kind() == CycleBifurcationKind::kNeimarkSacker && i == 0)
         type = std::cos(located->y.theta) > 0 ? CycleCodimTwoType::kResonance11
                                               : CycleCodimTwoType::kResonance12;
-      if (NeedsUnitCirclePair(type)) {
+      if (IsPairTest(system_.kind(), i)) {
         const Eigen::VectorXcd mu = located->point.multipliers.Nontrivial();
         const Eigen::VectorXcd rest =
             Remaining(mu, CriticalMultipliers(system_.kind(), mu, located->y.theta));
@@ -594,13 +664,15 @@ CycleCurveState StartCycleCurve(const CycleCurveSystem& system, const CycleBranc
   const Eigen::VectorXcd mu = m.Nontrivial();
   switch (kind) {
     case CycleBifurcationKind::kFold: {
-      // The null vector of [L_u L_T; phase] through the bordered system of
-      // the orbit problem (unknowns u, T, mu), last row irregular.
+      // The tangent of the branch through the bordered system of the orbit
+      // problem (unknowns u, T, mu; last row irregular): at the fold its mu
+      // component vanishes and (u, T) is the null vector of [L_u L_T;
+      // phase]. Off a fold by the location's accuracy, Newton on the
+      // extended system corrects it.
       std::vector<Eigen::MatrixXd> borders = {orbit_system.PhaseRow(u),
                                               IrregularNodes(n, u.node_count())};
       Eigen::MatrixXd extra = Eigen::MatrixXd::Zero(2, 2);
       extra(1, 0) = 1.0;
-      extra(1, 1) = 1.0;
       if (!solver.SetBorders(borders, extra))
         throw NumericalError("the bordered Jacobian at the fold of cycles is singular");
       Eigen::MatrixXd nodes;
@@ -753,8 +825,8 @@ CycleCurve ContinueCycleCurve(ModelPtr model, const CycleBranch& branch, int ind
     e.index = nb + 1 + e.index;
     curve.codim2.push_back(e);
   }
-  std::sort(curve.codim2.begin(), curve.codim2.end(),
-            [](const auto& a, const auto& b) { return a.index < b.index; });
+  std::stable_sort(curve.codim2.begin(), curve.codim2.end(),
+                   [](const auto& a, const auto& b) { return a.index < b.index; });
   if (nb > 0 || backward_end.first != CycleCurveTermination::kRunning)
     curve.ends.push_back(backward_end);
   curve.ends.push_back(forward_end);

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bifctl/cycles/condensed_solver.hpp"
+#include "bifctl/cycles/cycle_normal_forms.hpp"
 #include "bifctl/cycles/mesh_adaptation.hpp"
 #include "bifctl/model/errors.hpp"
 
@@ -964,6 +965,21 @@ void CycleContinuation::Step() {
       continue;
     const CycleState delta = Combine(d.y, -1.0, s.current.y);
     found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + std::sqrt(s.Weighted(delta, delta))));
+    if (e.type == CyclePointType::kPeriodDoubling || e.type == CyclePointType::kNeimarkSacker) {
+      CyclePoint& point = found.back().second;
+      const OperatingPoint at = s.system.At(point.orbit.nodes.col(0), point.parameter);
+      try {
+        if (e.type == CyclePointType::kPeriodDoubling) {
+          point.period_doubling =
+              ComputePeriodDoublingNormalForm(s.system.model(), at, point.orbit);
+        } else {
+          point.neimark_sacker = ComputeNeimarkSackerNormalForm(s.system.model(), at, point.orbit);
+        }
+      } catch (const NumericalError& error) {
+        branch.warnings.push_back(fmt::format("no normal form at the {} point at {}: {}",
+                                              ToString(e.type), point.parameter, error.what()));
+      }
+    }
   }
   std::sort(found.begin(), found.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -60,7 +60,9 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
                                 curve.first_name, curve.second_name, curve.origin, total);
   out += fmt::format("  {:>5} {:<5} {:>14} {:>14} {:>12} {:>12}", "index", "type", curve.first_name,
                      curve.second_name, "period", "amplitude");
-  if (ns) out += fmt::format(" {:>10}", "angle");
+  const bool pd = curve.kind == CycleBifurcationKind::kPeriodDoubling;
+  if (ns) out += fmt::format(" {:>10} {:>12}", "angle", "Re d");
+  if (pd) out += fmt::format(" {:>12}", "c");
   out += fmt::format(" {:>8}\n", "unstable");
   for (int i = 0; i < total; ++i) {
     const CycleCurvePoint& p = curve.points[i];
@@ -69,7 +71,13 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
     out += fmt::format("  {:>5} {:<5} {:>14.10g} {:>14.10g} {:>12.8g} {:>12.6g}", i,
                        c ? ToString(c->type) : (p.user_value ? "UZ" : ""), p.first, p.second,
                        p.period, LargestAmplitude(p));
-    if (ns) out += fmt::format(" {:>10.6f}", p.theta);
+    if (ns)
+      out += fmt::format(
+          " {:>10.6f} {:>12}", p.theta,
+          p.neimark_sacker ? fmt::format("{:.6g}", p.neimark_sacker->d.real()) : std::string("-"));
+    if (pd)
+      out += p.period_doubling ? fmt::format(" {:>12.6g}", p.period_doubling->c)
+                               : fmt::format(" {:>12}", "-");
     out += fmt::format(" {:>8}\n", p.multipliers.unstable_count);
   }
   if (curve.codim2.empty()) {
@@ -118,6 +126,15 @@ json ToJson(const ModelInfo& info, const CycleCurve& curve, const std::string& l
               {"unstable_count", p.multipliers.unstable_count},
               {"arclength", JsonNumber(p.arclength)}};
     if (ns) j["angle"] = JsonNumber(p.theta);
+    if (p.period_doubling)
+      j["normal_form"] = {{"c", JsonNumber(p.period_doubling->c)},
+                          {"a", JsonNumber(p.period_doubling->a)},
+                          {"verdict", p.period_doubling->Verdict()}};
+    if (p.neimark_sacker)
+      j["normal_form"] = {{"d_re", JsonNumber(p.neimark_sacker->d.real())},
+                          {"d_im", JsonNumber(p.neimark_sacker->d.imag())},
+                          {"a", JsonNumber(p.neimark_sacker->a)},
+                          {"verdict", p.neimark_sacker->Verdict()}};
     if (p.orbit) j["orbit"] = ToJson(info, *p.orbit);
     points.push_back(std::move(j));
   }

@@ -75,10 +75,31 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
   }
   json special = json::array();
   for (int i : branch.special) {
-    special.push_back({{"index", i},
-                       {"type", ToString(branch.points[i].type)},
-                       {"parameter", Number(branch.points[i].parameter)},
-                       {"period", Number(branch.points[i].period())}});
+    json sp = {{"index", i},
+               {"type", ToString(branch.points[i].type)},
+               {"parameter", Number(branch.points[i].parameter)},
+               {"period", Number(branch.points[i].period())}};
+    if (const auto& nf = branch.points[i].period_doubling) {
+      sp["normal_form"] = {{"c", Number(nf->c)},
+                           {"a", Number(nf->a)},
+                           {"degenerate", nf->degenerate()},
+                           {"verdict", nf->Verdict()},
+                           {"conventions",
+                            "d xi/dt = c xi^3, d tau/dt = 1 + a xi^2 on the centre manifold, "
+                            "int_0^T |v|^2 dt = 1 (periodic normalisation)"}};
+    }
+    if (const auto& nf = branch.points[i].neimark_sacker) {
+      sp["normal_form"] = {{"d_re", Number(nf->d.real())},
+                           {"d_im", Number(nf->d.imag())},
+                           {"a", Number(nf->a)},
+                           {"theta", Number(nf->theta)},
+                           {"degenerate", nf->degenerate()},
+                           {"verdict", nf->Verdict()},
+                           {"conventions",
+                            "d xi/dt = (i theta/T) xi + d xi |xi|^2, d tau/dt = 1 + a |xi|^2 on "
+                            "the centre manifold, int_0^T |v|^2 dt = 1 (periodic normalisation)"}};
+    }
+    special.push_back(std::move(sp));
   }
   return {{"parameter", branch.parameter_name},
           {"origin", branch.origin},

@@ -63,6 +63,14 @@ std::string FormatCycleBranch(const ModelInfo& info, const CycleBranch& branch, 
       out +=
           fmt::format("    {:<4} {} = {:.10g}  period {:.10g}  multipliers {}\n", ToString(p.type),
                       branch.parameter_name, p.parameter, p.period(), Multipliers(p.multipliers));
+      if (p.period_doubling)
+        out +=
+            fmt::format("         normal form: c = {:.8g}, a = {:.6g}: {}\n", p.period_doubling->c,
+                        p.period_doubling->a, p.period_doubling->Verdict());
+      if (p.neimark_sacker)
+        out += fmt::format("         normal form: d = {:.8g} {:+.8g}i, a = {:.6g}: {}\n",
+                           p.neimark_sacker->d.real(), p.neimark_sacker->d.imag(),
+                           p.neimark_sacker->a, p.neimark_sacker->Verdict());
     }
   }
   for (const std::string& w : branch.warnings) out += "  warning: " + w + "\n";

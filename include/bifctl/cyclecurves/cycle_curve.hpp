@@ -10,9 +10,12 @@
 //   on PD curves   R2    (1:2 resonance: a further multiplier at -1)
 //                  LPPD  (a further multiplier at +1)
 //                  PDNS  (a pair on the unit circle)
+//                  GPD   (generalised period doubling: the normal-form
+//                        coefficient c of cycle_normal_forms.hpp vanishes)
 //   on NS curves   R1, R2, R3, R4 (theta = 0, pi, 2 pi / 3, pi / 2)
 //                  LPNS, PDNS, NSNS (a further multiplier at +1, at -1, or a
 //                  further pair on the unit circle)
+//                  CH    (Chenciner: Re d of the normal form vanishes)
 //
 // The test functions are those of cycle_events.hpp on the nontrivial
 // multipliers that remain once the critical one (LPC: nearest +1; PD:
@@ -27,6 +30,7 @@
 
 #include "bifctl/cyclecurves/cycle_curve_system.hpp"
 #include "bifctl/cycles/cycle_continuation.hpp"
+#include "bifctl/cycles/cycle_normal_forms.hpp"
 #include "bifctl/cycles/floquet.hpp"
 
 namespace bifctl {
@@ -69,16 +73,18 @@ enum class CycleCurveTermination {
 std::string ToString(CycleCurveTermination t);
 
 enum class CycleCodimTwoType {
-  kFoldFlip,             // LPPD
-  kFoldNeimarkSacker,    // LPNS
-  kResonance11,          // R1
-  kResonance12,          // R2
-  kResonance13,          // R3
-  kResonance14,          // R4
-  kFlipNeimarkSacker,    // PDNS
-  kDoubleNeimarkSacker,  // NSNS
+  kFoldFlip,                   // LPPD
+  kFoldNeimarkSacker,          // LPNS
+  kResonance11,                // R1
+  kResonance12,                // R2
+  kResonance13,                // R3
+  kResonance14,                // R4
+  kFlipNeimarkSacker,          // PDNS
+  kDoubleNeimarkSacker,        // NSNS
+  kGeneralisedPeriodDoubling,  // GPD
+  kChenciner,                  // CH
 };
-// "LPPD", "LPNS", "R1", "R2", "R3", "R4", "PDNS", "NSNS"
+// "LPPD", "LPNS", "R1", "R2", "R3", "R4", "PDNS", "NSNS", "GPD", "CH"
 std::string ToString(CycleCodimTwoType t);
 
 struct CycleCurvePoint {
@@ -90,8 +96,14 @@ struct CycleCurvePoint {
   double arclength = 0.0;
   int step = 0;
   std::vector<double> tests;
+  // On PD curves: the normal form of the period doubling (nullopt where it
+  // could not be computed).
+  std::optional<PeriodDoublingNormalForm> period_doubling;
+  // On NS curves: the normal form of the Neimark-Sacker point.
+  std::optional<NeimarkSackerNormalForm> neimark_sacker;
   bool user_value = false;  // located at one of CycleCurveOptions::second_values
-  // The orbit u: kept at the start, the ends and the codimension-two points.
+  // The orbit u: kept at the start, the ends, the codimension-two points and
+  // the user values.
   std::optional<PeriodicOrbit> orbit;
 };
 

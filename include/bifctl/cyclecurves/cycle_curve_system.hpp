@@ -49,7 +49,8 @@ struct CycleCurveState {
   PeriodicOrbit orbit;
   double first = 0.0, second = 0.0;  // mu1, mu2
   // LPC: the period component of the null vector; NS: the angle of the
-  // multiplier e^(i theta), in (0, pi); PD: unused (0).
+  // multiplier e^(i theta), in (0, pi) at the start and continued as a real
+  // unknown (it may leave that interval); PD: unused (0).
   double theta = 0.0;
 };
 

@@ -18,11 +18,13 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bifctl/cycles/collocation_system.hpp"
 #include "bifctl/cycles/cycle_events.hpp"
+#include "bifctl/cycles/cycle_normal_forms.hpp"
 #include "bifctl/cycles/floquet.hpp"
 #include "bifctl/cycles/periodic_orbit.hpp"
 #include "bifctl/limits/memory.hpp"
@@ -113,6 +115,11 @@ struct CyclePoint {
   double arclength = 0.0;
   int step = 0;
   CyclePointType type = CyclePointType::kRegular;
+  // At a located period doubling: its normal form (cycle_normal_forms.hpp),
+  // whose sign says whether the period-doubled orbit is stable.
+  std::optional<PeriodDoublingNormalForm> period_doubling;
+  // At a located Neimark-Sacker point: its normal form (the torus' stability).
+  std::optional<NeimarkSackerNormalForm> neimark_sacker;
   double period() const { return orbit.period; }
   double Amplitude(int state) const { return measures.Amplitude(state); }
 };
