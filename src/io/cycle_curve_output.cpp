@@ -61,8 +61,9 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
   out += fmt::format("  {:>5} {:<5} {:>14} {:>14} {:>12} {:>12}", "index", "type", curve.first_name,
                      curve.second_name, "period", "amplitude");
   const bool pd = curve.kind == CycleBifurcationKind::kPeriodDoubling;
-  if (ns) out += fmt::format(" {:>10} {:>12}", "angle", "Re d");
-  if (pd) out += fmt::format(" {:>12}", "c");
+  // "nf": the normal form's coefficient, apart from any parameter "c".
+  if (ns) out += fmt::format(" {:>10} {:>12}", "angle", "nf Re d");
+  if (pd) out += fmt::format(" {:>12}", "nf c");
   out += fmt::format(" {:>8}\n", "unstable");
   for (int i = 0; i < total; ++i) {
     const CycleCurvePoint& p = curve.points[i];
