@@ -1,6 +1,8 @@
-// The normal form of a period doubling by periodic normalisation, on an orbit
-// where it is known in closed form, and its sign against the period-doubled
-// branch of the Roessler orbits.
+// The normal forms of folds of cycles, period doublings and Neimark-Sacker
+// points by periodic normalisation, on orbits where they are known in closed
+// form (and, for the fold, in other coordinates), their degenerate points
+// located on the curves, and the period doubling's sign against the
+// period-doubled branch of the Roessler orbits.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -256,6 +258,192 @@ TEST(NeimarkSackerNormalForm, ChencinerPointOnTheCurve) {
   for (const CycleCurvePoint& p : curve.points) {
     ASSERT_TRUE(p.neimark_sacker.has_value());
     EXPECT_NEAR(p.neimark_sacker->d.real(), (p.second - 0.6) / pi, 1e-8);
+  }
+}
+
+// Circles r = r0 of r' = g(r) = r p(u), theta' = h(r) = omega + k u, with
+// u = r^2 - 1 and p(u) = b1 + b2 u - u^3 (a third, contracting state Z).
+// Folds of cycles where p = p' = 0: u0 with b2 = 3 u0^2, b1 = -2 u0^3, a cusp
+// of cycles at b1 = b2 = 0. In polar coordinates v = -(h / h') e_r solves
+// v' = A v + f (r0 fixed, the angle drifts at h' dr), so r = r0 - xi h / h'
+// and d tau / dt = h(r) / h(r0) = 1 - xi; r' = g''(r0) (r - r0)^2 / 2 gives
+// d xi / dt = b xi^2 with b = -g''(r0) h / (2 h') = 6 r0^2 u0 (omega + k
+// u0) / k (g'' = 4 r0^3 p''(u0) = -24 r0^3 u0 at the fold).
+constexpr const char* kFoldCircle = R"toml(
+[states]
+X = 1.0
+Y = 0.0
+Z = 0.0
+[parameters]
+b1 = -0.016
+b2 = 0.12
+omega = 1.0
+k = 0.5
+[definitions]
+u = "X^2 + Y^2 - 1"
+p = "b1 + b2*u - u^3"
+h = "omega + k*u"
+[equations]
+X = "X*p - Y*h"
+Y = "Y*p + X*h"
+Z = "-Z"
+)toml";
+
+// The same system in the coordinates P = X, Q = Y + kappa X^2, W = Z +
+// lambda X Y: the normal form does not depend on them.
+constexpr const char* kFoldCircleSheared = R"toml(
+[states]
+P = 1.0
+Q = 0.0
+W = 0.0
+[parameters]
+b1 = -0.016
+b2 = 0.12
+omega = 1.0
+k = 0.5
+kappa = 0.4
+lambda = -0.7
+[definitions]
+X = "P"
+Y = "Q - kappa*P^2"
+Z = "W - lambda*X*Y"
+u = "X^2 + Y^2 - 1"
+p = "b1 + b2*u - u^3"
+h = "omega + k*u"
+dX = "X*p - Y*h"
+dY = "Y*p + X*h"
+dZ = "-Z"
+[equations]
+P = "dX"
+Q = "dY + 2*kappa*X*dX"
+W = "dZ + lambda*(dX*Y + X*dY)"
+)toml";
+
+double FoldCoefficient(double u0, double omega, double k) {
+  return 6 * (1 + u0) * u0 * (omega + k * u0) / k;
+}
+
+// The circle of radius sqrt(1 + u0), in the sheared coordinates when shear.
+PeriodicOrbit FoldCircle(double u0, bool shear) {
+  PeriodicOrbit o;
+  o.mesh = PeriodicOrbit::UniformMesh(40);
+  o.ncol = 4;
+  o.period = 2 * pi / (1.0 + 0.5 * u0);
+  o.nodes = Eigen::MatrixXd::Zero(3, 40 * 4 + 1);
+  const double r0 = std::sqrt(1 + u0);
+  for (int c = 0; c < o.node_count(); ++c) {
+    const double x = r0 * std::cos(2 * pi * o.NodeTime(c));
+    const double y = r0 * std::sin(2 * pi * o.NodeTime(c));
+    o.nodes(0, c) = x;
+    o.nodes(1, c) = shear ? y + 0.4 * x * x : y;
+    o.nodes(2, c) = shear ? -0.7 * x * y : 0.0;
+  }
+  return o;
+}
+
+OperatingPoint AtFold(const Model& model, double u0) {
+  OperatingPoint at = DefaultsWith(model, "b1", -2 * u0 * u0 * u0);
+  at.p[1] = 3 * u0 * u0;
+  return at;
+}
+
+TEST(FoldOfCyclesNormalForm, CircleInClosedFormAndInOtherCoordinates) {
+  auto plain = testing::ModelFromText(kFoldCircle);
+  auto sheared = testing::ModelFromText(kFoldCircleSheared);
+  for (double u0 : {0.2, -0.3}) {
+    const double expected = FoldCoefficient(u0, 1.0, 0.5);
+    const FoldOfCyclesNormalForm nf =
+        ComputeFoldOfCyclesNormalForm(*plain, AtFold(*plain, u0), FoldCircle(u0, false));
+    EXPECT_NEAR(nf.b, expected, 1e-8 * std::abs(expected)) << "u0 = " << u0;
+    EXPECT_LT(nf.fold_residual, 1e-9);
+    EXPECT_FALSE(nf.degenerate());
+    EXPECT_EQ(nf.Verdict().rfind(u0 > 0 ? "the shorter-period" : "the longer-period", 0), 0u);
+    const FoldOfCyclesNormalForm other =
+        ComputeFoldOfCyclesNormalForm(*sheared, AtFold(*sheared, u0), FoldCircle(u0, true));
+    EXPECT_NEAR(other.b, expected, 1e-7 * std::abs(expected)) << "u0 = " << u0;
+  }
+  // Away from the fold (b2 = 0.2 at b1 = -0.016: p'(u) != 0 on the orbit
+  // u = 0.2) the multiplier 1 is simple: the Jordan chain is lost, the
+  // residual says how far the orbit is from a fold.
+  OperatingPoint off = AtFold(*plain, 0.2);
+  off.p[1] = 0.2;
+  const FoldOfCyclesNormalForm away =
+      ComputeFoldOfCyclesNormalForm(*plain, off, FoldCircle(0.2, false));
+  EXPECT_GT(away.fold_residual, 1e-3);
+}
+
+// A period that does not depend on the amplitude (the Bautin normal form
+// with its constant frequency): the multiplier 1 of its folds is semisimple,
+// no Jordan chain, no coefficient: an error, and a warning on the branch.
+TEST(FoldOfCyclesNormalForm, SemisimpleMultiplierIsRefused) {
+  auto model = TextModel::LoadFile(testing::SourcePath("tests/models/bautin.toml"));
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "c", 0.5), 0);
+  CycleOptions o;
+  o.ntst = 40;
+  o.parameter_min = -0.3;
+  o.parameter_max = 0.05;
+  o.max_step = 0.05;
+  const CycleBranch branch = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  int fold = -1;
+  for (int i : branch.special)
+    if (branch.points[i].type == CyclePointType::kFold) fold = i;
+  ASSERT_GE(fold, 0);
+  EXPECT_FALSE(branch.points[fold].fold_of_cycles.has_value());
+  bool warned = false;
+  for (const std::string& w : branch.warnings) warned |= w.find("semisimple") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const OperatingPoint at = DefaultsWith(*model, "c", 0.5);
+  OperatingPoint at_fold = at;
+  at_fold.p[0] = branch.points[fold].parameter;
+  EXPECT_THROW(ComputeFoldOfCyclesNormalForm(*model, at_fold, branch.points[fold].orbit),
+               NumericalError);
+}
+
+// Along the branch of circles from the Hopf point at the origin (b1 = b2 -
+// 1) both folds are located with their coefficient; the curve of folds in
+// (b1, b2) through one of them passes the cusp of cycles at (0, 0), where b
+// changes sign, located there.
+TEST(FoldOfCyclesNormalForm, CuspOfCyclesOnTheCurve) {
+  auto model = testing::ModelFromText(kFoldCircle);
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, DefaultsWith(*model, "b1", -0.88), 0);
+  CycleOptions o;
+  o.ntst = 40;
+  o.parameter_min = -0.9;
+  o.parameter_max = 0.1;
+  o.max_step = 0.05;
+  o.max_steps = 400;
+  const CycleBranch branch = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  std::vector<int> folds;
+  for (int i : branch.special)
+    if (branch.points[i].type == CyclePointType::kFold) folds.push_back(i);
+  ASSERT_EQ(folds.size(), 2u);
+  for (int i : folds) {
+    const CyclePoint& p = branch.points[i];
+    const double u0 = p.parameter > 0 ? -0.2 : 0.2;  // b1 = -2 u0^3 at the fold
+    EXPECT_NEAR(p.parameter, -2 * u0 * u0 * u0, 1e-7);
+    ASSERT_TRUE(p.fold_of_cycles.has_value());
+    EXPECT_NEAR(p.fold_of_cycles->b, FoldCoefficient(u0, 1.0, 0.5), 1e-5);
+  }
+  CycleCurveOptions options;
+  options.first_min = -1, options.first_max = 1;
+  options.second_min = -0.1, options.second_max = 0.3;
+  options.max_step = 0.02;
+  const CycleCurve curve = ContinueCycleCurve(model, branch, folds.back(), 1, options);
+  ASSERT_GT(curve.points.size(), 10u);
+  for (const CycleCurvePoint& p : curve.points) {
+    const double u0 = p.first > 0 ? -std::sqrt(p.second / 3) : std::sqrt(p.second / 3);
+    EXPECT_NEAR(p.first, -2 * u0 * u0 * u0, 1e-8) << "at b2 = " << p.second;
+    ASSERT_TRUE(p.fold_of_cycles.has_value());
+    EXPECT_NEAR(p.fold_of_cycles->b, FoldCoefficient(u0, 1.0, 0.5), 1e-6) << "at b2 = " << p.second;
+  }
+  ASSERT_EQ(curve.CountOf(CycleCodimTwoType::kCuspOfCycles), 1);
+  for (const CycleCodimTwoPoint& c : curve.codim2) {
+    if (c.type != CycleCodimTwoType::kCuspOfCycles) continue;
+    EXPECT_TRUE(c.located);
+    EXPECT_NEAR(curve.points[c.index].first, 0.0, 1e-9);
+    EXPECT_NEAR(curve.points[c.index].second, 0.0, 1e-6);
+    EXPECT_TRUE(curve.points[c.index].fold_of_cycles->degenerate() ||
+                std::abs(curve.points[c.index].fold_of_cycles->b) < 1e-5);
   }
 }
 

@@ -55,6 +55,8 @@ std::string ToString(CycleCodimTwoType t) {
       return "GPD";
     case CycleCodimTwoType::kChenciner:
       return "CH";
+    case CycleCodimTwoType::kCuspOfCycles:
+      return "CPC";
   }
   return "?";
 }
@@ -224,7 +226,7 @@ std::vector<CycleCodimTwoType> TestTypes(CycleBifurcationKind kind) {
   using T = CycleCodimTwoType;
   switch (kind) {
     case CycleBifurcationKind::kFold:
-      return {T::kFoldFlip, T::kFoldNeimarkSacker, T::kResonance11};
+      return {T::kFoldFlip, T::kFoldNeimarkSacker, T::kResonance11, T::kCuspOfCycles};
     case CycleBifurcationKind::kPeriodDoubling:
       return {T::kResonance12, T::kFoldFlip, T::kFlipNeimarkSacker, T::kGeneralisedPeriodDoubling};
     case CycleBifurcationKind::kNeimarkSacker:
@@ -241,7 +243,8 @@ std::vector<double> TestValues(CycleBifurcationKind kind, const FloquetMultiplie
   const Eigen::VectorXcd rest = Remaining(mu, CriticalMultipliers(kind, mu, theta));
   switch (kind) {
     case CycleBifurcationKind::kFold:
-      return {PeriodDoublingTest(rest), NeimarkSackerTest(rest), BranchPointTest(rest)};
+      return {PeriodDoublingTest(rest), NeimarkSackerTest(rest), BranchPointTest(rest),
+              point.fold_of_cycles ? point.fold_of_cycles->b : std::nan("")};
     case CycleBifurcationKind::kPeriodDoubling:
       return {PeriodDoublingTest(rest), BranchPointTest(rest), NeimarkSackerTest(rest),
               point.period_doubling ? point.period_doubling->c : std::nan("")};
@@ -302,6 +305,8 @@ class OneWay {
           ComputeFloquetMultipliers(orbit_solver_.monodromy_left(), orbit_solver_.monodromy_right(),
                                     options_.multiplier_tolerance, &f0);
       try {
+        if (system_.kind() == CycleBifurcationKind::kFold)
+          p.fold_of_cycles = ComputeFoldOfCyclesNormalForm(system_.model(), base, u);
         if (system_.kind() == CycleBifurcationKind::kPeriodDoubling)
           p.period_doubling = ComputePeriodDoublingNormalForm(system_.model(), base, u);
         if (system_.kind() == CycleBifurcationKind::kNeimarkSacker)
@@ -570,12 +575,15 @@ class OneWay {
       if (!(t0[i] * t1[i] < 0)) continue;
       // A normal-form coefficient that is zero within rounding at both ends
       // (identically zero, as on a linear transverse dynamics) changes sign
-      // by noise: no GPD or CH point.
+      // by noise: no GPD, CH or CPC point.
       if (types[i] == CycleCodimTwoType::kGeneralisedPeriodDoubling &&
           Degenerate(from.point.period_doubling) && Degenerate(to.point.period_doubling))
         continue;
       if (types[i] == CycleCodimTwoType::kChenciner && Degenerate(from.point.neimark_sacker) &&
           Degenerate(to.point.neimark_sacker))
+        continue;
+      if (types[i] == CycleCodimTwoType::kCuspOfCycles && Degenerate(from.point.fold_of_cycles) &&
+          Degenerate(to.point.fold_of_cycles))
         continue;
       auto located = Locate(from, ds, [&](const CycleCurveState&, const CycleCurvePoint& p) {
         return p.tests.size() == types.size() ? p.tests[i] : std::nan("");

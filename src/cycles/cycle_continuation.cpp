@@ -965,11 +965,14 @@ void CycleContinuation::Step() {
       continue;
     const CycleState delta = Combine(d.y, -1.0, s.current.y);
     found.emplace_back(sigma, s.MakePoint(d, e.type, s0 + std::sqrt(s.Weighted(delta, delta))));
-    if (e.type == CyclePointType::kPeriodDoubling || e.type == CyclePointType::kNeimarkSacker) {
+    if (e.type == CyclePointType::kFold || e.type == CyclePointType::kPeriodDoubling ||
+        e.type == CyclePointType::kNeimarkSacker) {
       CyclePoint& point = found.back().second;
       const OperatingPoint at = s.system.At(point.orbit.nodes.col(0), point.parameter);
       try {
-        if (e.type == CyclePointType::kPeriodDoubling) {
+        if (e.type == CyclePointType::kFold) {
+          point.fold_of_cycles = ComputeFoldOfCyclesNormalForm(s.system.model(), at, point.orbit);
+        } else if (e.type == CyclePointType::kPeriodDoubling) {
           point.period_doubling =
               ComputePeriodDoublingNormalForm(s.system.model(), at, point.orbit);
         } else {

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,12 @@ std::string NeimarkSackerNormalForm::Verdict() const {
   if (degenerate()) return "degenerate (Re d = 0 within rounding)";
   return d.real() < 0 ? "supercritical (stable invariant torus)"
                       : "subcritical (unstable invariant torus)";
+}
+
+std::string FoldOfCyclesNormalForm::Verdict() const {
+  if (degenerate()) return "degenerate (b = 0 within rounding: a cusp of cycles)";
+  return b < 0 ? "the longer-period orbit attracts (b < 0)"
+               : "the shorter-period orbit attracts (b > 0)";
 }
 
 std::string PeriodDoublingNormalForm::Verdict() const {
@@ -123,14 +130,15 @@ std::vector<Eigen::MatrixXd> Jacobians(const GaussData& g, bool adjoint) {
   return M;
 }
 
-// The periodic solution h of h' - T A h + sigma T f = T r with int phi*.h = 0
-// (node values; `sigma` set, by solvability).
+// The periodic solution h of h' - T A h + sigma T column = T r with
+// int row.h = 0 (node values; `sigma` set, by solvability).
 Eigen::MatrixXd BorderedPeriodicSolve(const GaussData& g, double period,
+                                      const std::vector<Eigen::VectorXd>& column,
                                       const std::vector<Eigen::VectorXd>& phi,
                                       const std::vector<Eigen::VectorXd>& r, double* sigma) {
   const int n = g.n, N = g.ntst, m = g.ncol;
   CondensedSolver bordered;
-  FactorLinear(g, period, Jacobians(g, false), &g.f, &bordered);
+  FactorLinear(g, period, Jacobians(g, false), &column, &bordered);
   Eigen::MatrixXd row = Eigen::MatrixXd::Zero(n, N * m + 1);
   for (int j = 0; j < N; ++j)
     for (int k = 0; k < m; ++k) {
@@ -193,6 +201,61 @@ Eigen::VectorXd SecondDerivative(const Model& model, const OperatingPoint& at,
 
 }  // namespace
 
+FoldOfCyclesNormalForm ComputeFoldOfCyclesNormalForm(const Model& model, const OperatingPoint& at,
+                                                     const PeriodicOrbit& orbit) {
+  const GaussData g = Sample(model, at, orbit);
+  const double T = orbit.period;
+
+  // phi*: the periodic adjoint eigenfunction. A semisimple multiplier 1
+  // (a second periodic solution of the variational equation) has no
+  // Jordan chain and no normal form of this kind.
+  CondensedSolver adjoint;
+  FactorLinear(g, T, Jacobians(g, true), nullptr, &adjoint);
+  const Eigen::MatrixXd pencil = adjoint.monodromy_left() + adjoint.monodromy_right();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(pencil, Eigen::ComputeFullV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  // Against the size of E and F, not of the pencil: in two dimensions a
+  // semisimple multiplier 1 makes the whole pencil zero.
+  const double size = std::max(adjoint.monodromy_left().norm(), adjoint.monodromy_right().norm());
+  if (sv.size() >= 2 && !(sv[sv.size() - 2] > 1e-7 * size))
+    throw NumericalError(
+        "the multiplier 1 is semisimple (two periodic solutions of the variational equation): "
+        "no Jordan chain, not a generic fold of cycles");
+  // The eigenfunction of the trivial multiplier, exactly 1 (not the fold's
+  // multiplier near it, whose eigenvector is sensitive next to a Jordan
+  // block).
+  const Eigen::VectorXd x0 = svd.matrixV().col(pencil.cols() - 1);
+  std::vector<Eigen::VectorXd> phi = AtGaussPoints(g, adjoint.HomogeneousSolution(x0, x0));
+  const double phi_norm = std::sqrt(T * Integral(g, phi, phi));
+  const double f_norm = std::sqrt(T * Integral(g, g.f, g.f));
+
+  // v' - T A v + sigma T phi* = T f, periodic, int f.v = 0; sigma = 0 at
+  // an exact fold (int phi*.f = 0), by solvability.
+  double sigma = 0.0;
+  const std::vector<Eigen::VectorXd> v =
+      AtGaussPoints(g, BorderedPeriodicSolve(g, T, phi, g.f, g.f, &sigma));
+  FoldOfCyclesNormalForm nf;
+  nf.fold_residual = std::abs(T * Integral(g, phi, g.f)) / (phi_norm * f_norm);
+  const double phi_scale = T * Integral(g, phi, v);
+  if (!(std::abs(phi_scale) > 1e-12 * phi_norm * std::sqrt(T * Integral(g, v, v))))
+    throw NumericalError("the adjoint eigenfunction is orthogonal to the Jordan chain");
+
+  double b = 0.0, scale = 0.0;
+  for (int p = 0; p < g.size(); ++p) {
+    OperatingPoint point = at;
+    point.x = g.x[p];
+    const Eigen::VectorXd bvv = SecondDerivative(model, point, g.x[p], v[p], v[p]);
+    const Eigen::VectorXd av = g.fx[p] * v[p];
+    b += g.weight[p] * phi[p].dot(0.5 * bvv + av);
+    scale += g.weight[p] * phi[p].cwiseAbs().dot(0.5 * bvv.cwiseAbs() + av.cwiseAbs());
+  }
+  nf.b = T * b / phi_scale;
+  nf.scale = T * scale / std::abs(phi_scale);
+  if (!std::isfinite(nf.b) || !std::isfinite(nf.scale) || !std::isfinite(nf.fold_residual))
+    throw NumericalError("the fold-of-cycles coefficient is not finite");
+  return nf;
+}
+
 PeriodDoublingNormalForm ComputePeriodDoublingNormalForm(const Model& model,
                                                          const OperatingPoint& at,
                                                          const PeriodicOrbit& orbit) {
@@ -236,7 +299,7 @@ PeriodDoublingNormalForm ComputePeriodDoublingNormalForm(const Model& model,
   // sigma = 2 a by solvability.
   double sigma = 0.0;
   const std::vector<Eigen::VectorXd> h2 =
-      AtGaussPoints(g, BorderedPeriodicSolve(g, T, phi, bvv, &sigma));
+      AtGaussPoints(g, BorderedPeriodicSolve(g, T, g.f, phi, bvv, &sigma));
   nf.a = 0.5 * sigma;
 
   // c = (1/6) int v*.(C(v, v, v) + 3 B(v, h2) - 6 a A v) dt.
@@ -365,7 +428,7 @@ NeimarkSackerNormalForm ComputeNeimarkSackerNormalForm(const Model& model, const
 
   // h11: h' - T A h + a T f = T B(v, conj v), periodic, int phi*.h = 0.
   const std::vector<Eigen::VectorXd> h11 =
-      AtGaussPoints(g, BorderedPeriodicSolve(g, T, phi, bvv_bar, &nf.a));
+      AtGaussPoints(g, BorderedPeriodicSolve(g, T, g.f, phi, bvv_bar, &nf.a));
 
   // h20 = hr + i hi: (hr, hi)' = T ([[A, 2 theta / T], [-2 theta / T, A]]
   // (hr, hi) + (Re, Im) B(v, v)), periodic; one extra unknown, pinned to 0.

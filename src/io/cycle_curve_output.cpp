@@ -64,6 +64,8 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
   // "nf": the normal form's coefficient, apart from any parameter "c".
   if (ns) out += fmt::format(" {:>10} {:>12}", "angle", "nf Re d");
   if (pd) out += fmt::format(" {:>12}", "nf c");
+  const bool lpc = curve.kind == CycleBifurcationKind::kFold;
+  if (lpc) out += fmt::format(" {:>12}", "nf b");
   out += fmt::format(" {:>8}\n", "unstable");
   for (int i = 0; i < total; ++i) {
     const CycleCurvePoint& p = curve.points[i];
@@ -79,6 +81,9 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
     if (pd)
       out += p.period_doubling ? fmt::format(" {:>12.6g}", p.period_doubling->c)
                                : fmt::format(" {:>12}", "-");
+    if (lpc)
+      out += p.fold_of_cycles ? fmt::format(" {:>12.6g}", p.fold_of_cycles->b)
+                              : fmt::format(" {:>12}", "-");
     out += fmt::format(" {:>8}\n", p.multipliers.unstable_count);
   }
   if (curve.codim2.empty()) {
@@ -127,6 +132,9 @@ json ToJson(const ModelInfo& info, const CycleCurve& curve, const std::string& l
               {"unstable_count", p.multipliers.unstable_count},
               {"arclength", JsonNumber(p.arclength)}};
     if (ns) j["angle"] = JsonNumber(p.theta);
+    if (p.fold_of_cycles)
+      j["normal_form"] = {{"b", JsonNumber(p.fold_of_cycles->b)},
+                          {"verdict", p.fold_of_cycles->Verdict()}};
     if (p.period_doubling)
       j["normal_form"] = {{"c", JsonNumber(p.period_doubling->c)},
                           {"a", JsonNumber(p.period_doubling->a)},

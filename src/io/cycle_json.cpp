@@ -79,6 +79,14 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
                {"type", ToString(branch.points[i].type)},
                {"parameter", Number(branch.points[i].parameter)},
                {"period", Number(branch.points[i].period())}};
+    if (const auto& nf = branch.points[i].fold_of_cycles) {
+      sp["normal_form"] = {{"b", Number(nf->b)},
+                           {"degenerate", nf->degenerate()},
+                           {"verdict", nf->Verdict()},
+                           {"conventions",
+                            "d xi/dt = b xi^2, d tau/dt = 1 - xi on the centre manifold, v' = A v "
+                            "+ f (periodic normalisation)"}};
+    }
     if (const auto& nf = branch.points[i].period_doubling) {
       sp["normal_form"] = {{"c", Number(nf->c)},
                            {"a", Number(nf->a)},

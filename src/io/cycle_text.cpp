@@ -63,6 +63,9 @@ std::string FormatCycleBranch(const ModelInfo& info, const CycleBranch& branch, 
       out +=
           fmt::format("    {:<4} {} = {:.10g}  period {:.10g}  multipliers {}\n", ToString(p.type),
                       branch.parameter_name, p.parameter, p.period(), Multipliers(p.multipliers));
+      if (p.fold_of_cycles)
+        out += fmt::format("         normal form: b = {:.8g}: {}\n", p.fold_of_cycles->b,
+                           p.fold_of_cycles->Verdict());
       if (p.period_doubling)
         out +=
             fmt::format("         normal form: c = {:.8g}, a = {:.6g}: {}\n", p.period_doubling->c,

@@ -4,10 +4,11 @@
 ! (rigid-body inertia coupling with the denominator Ix*Iz - Ixz^2, dynamic
 ! pressure qbar_factor*rho*V^2 with qbar_factor = 0.5, control inputs
 ! dCl = dCn = 0), written out by hand from the TOML file so that bifctl's
-! expression parser is not involved. States U = (beta, p, r, phi); the only
-! AUTO parameter is PAR(1) = alpha, all other values are the defaults of
-! models/hp115.toml. The Jacobian is analytic (JAC = 1 in c.hp115); DFDP is
-! filled for alpha, the continuation parameter, only.
+! expression parser is not involved. States U = (beta, p, r, phi); the
+! AUTO parameters are PAR(1) = alpha and PAR(2) = n3 (2.65 from STPNT, the
+! second parameter of the curves of cycle bifurcations), all other values
+! are the defaults of models/hp115.toml. The Jacobian is analytic (JAC = 1
+! in c.hp115), DFDP filled for both parameters.
 !----------------------------------------------------------------------
 MODULE HP115_CONSTANTS
   IMPLICIT NONE
@@ -19,7 +20,7 @@ MODULE HP115_CONSTANTS
   DOUBLE PRECISION, PARAMETER :: G = 9.81D0
   DOUBLE PRECISION, PARAMETER :: Y1 = -0.191D0, Y3 = -1.958D0
   DOUBLE PRECISION, PARAMETER :: L1 = -0.184D0, L3 = 0.0D0
-  DOUBLE PRECISION, PARAMETER :: N1 = 0.07D0, N3 = 2.65D0
+  DOUBLE PRECISION, PARAMETER :: N1 = 0.07D0
   DOUBLE PRECISION, PARAMETER :: QBAR_FACTOR = 0.5D0
   DOUBLE PRECISION, PARAMETER :: D_CL = 0.0D0, D_CN = 0.0D0
 END MODULE HP115_CONSTANTS
@@ -31,13 +32,14 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   DOUBLE PRECISION, INTENT(IN) :: U(NDIM), PAR(*)
   DOUBLE PRECISION, INTENT(OUT) :: F(NDIM)
   DOUBLE PRECISION, INTENT(INOUT) :: DFDU(NDIM, NDIM), DFDP(NDIM, *)
-  DOUBLE PRECISION :: ALPHA, BETA, P, R, PHI
+  DOUBLE PRECISION :: ALPHA, N3, BETA, P, R, PHI
   DOUBLE PRECISION :: YP, LP, NP, YR, LR, NR, CY, CL, CN
   DOUBLE PRECISION :: QS, L, N, INERTIA_DET, K
   DOUBLE PRECISION :: GCY(4), GCL(4), GCN(4), ACY, ACL, ACN
   INTEGER :: J
 
   ALPHA = PAR(1)
+  N3 = PAR(2)
   BETA = U(1)
   P = U(2)
   R = U(3)
@@ -91,6 +93,11 @@ SUBROUTINE FUNC(NDIM, U, ICP, PAR, IJAC, F, DFDU, DFDP)
   DFDP(2, 1) = QS*S_REF*(IZ*ACL + IXZ*ACN)/INERTIA_DET
   DFDP(3, 1) = QS*S_REF*(IX*ACN + IXZ*ACL)/INERTIA_DET
   DFDP(4, 1) = R/COS(ALPHA)**2
+  ! In n3: Cn through N3*beta^3.
+  DFDP(1, 2) = 0.0D0
+  DFDP(2, 2) = QS*S_REF*IXZ*BETA**3/INERTIA_DET
+  DFDP(3, 2) = QS*S_REF*IX*BETA**3/INERTIA_DET
+  DFDP(4, 2) = 0.0D0
 END SUBROUTINE FUNC
 
 SUBROUTINE STPNT(NDIM, U, PAR, T)
@@ -100,6 +107,7 @@ SUBROUTINE STPNT(NDIM, U, PAR, T)
   DOUBLE PRECISION, INTENT(IN) :: T
 
   PAR(1) = 0.05D0
+  PAR(2) = 2.65D0
   U = 0.0D0
 END SUBROUTINE STPNT
 

@@ -3,6 +3,7 @@
 
 Usage:
   run_auto_cycles.py MODEL [--uzr V1,V2,...] [--pd-switch] [--ntst N]
+                     [--curve PAR2 TYPE V1,V2,...] [--curve-nmx N]
                      [--set "KEY = VALUE"] [--keep DIR]
   run_auto_cycles.py --check
 
@@ -54,6 +55,7 @@ from run_auto import auto_dir, availability, fail, make_variables, parse_float
 HERE = os.path.dirname(os.path.abspath(__file__))
 UNAVAILABLE = 77
 OVERRIDES = []  # --set "KEY = VALUE": constants for every run
+CURVE_NMX = [150]  # --curve-nmx N: the steps of each way of a curve
 
 # AUTO's type codes for periodic solutions (b. and s. files).
 TYPE_NAMES = {1: "BP", 2: "LP", 3: "HB", 4: "UZ", -4: "UZ", 5: "LP", 6: "BP",
@@ -173,6 +175,9 @@ def main(argv):
             curve = (int(argv[k + 1]), argv[k + 2],
                      [float(v) for v in argv[k + 3].split(",") if v])
             k += 4
+        elif argv[k] == "--curve-nmx":
+            CURVE_NMX[0] = int(argv[k + 1])
+            k += 2
         elif argv[k] == "--pd-switch":
             pd_switch = True
             k += 1
@@ -245,7 +250,8 @@ def run_curve(work, executable, base, ntst, solutions, curve):
     AUTO-07p 0.9.2 continues such a curve in two runs: ISW = 2 from the
     point generates the extended system's starting data (five steps at
     fixed parameters, ending in an EP label), and a second run from that EP
-    label continues it; here twice, DS = +- (both ways), 150 steps each.
+    label continues it; here twice, DS = +- (both ways), 150 steps each
+    (--curve-nmx).
     """
     second, kind, values = curve
     code = {"LP": 5, "PD": 7}[kind]
@@ -269,8 +275,8 @@ def run_curve(work, executable, base, ntst, solutions, curve):
     for name, ds in (("5", 0.005), ("6", -0.005)):
         shutil.copy(restart, os.path.join(work, "fort.3"))
         points, seconds = run_once(
-            work, executable, "%s, IRS = %d, DS = %g, NMX = 150, %s"
-            % (common, ends[-1]["label"], ds, uz), name)
+            work, executable, "%s, IRS = %d, DS = %g, NMX = %d, %s"
+            % (common, ends[-1]["label"], ds, CURVE_NMX[0], uz), name)
         print("time %s %.6f" % (name, seconds))
         for c in points:
             t = c["type"]

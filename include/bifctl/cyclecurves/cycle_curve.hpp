@@ -7,6 +7,8 @@
 //   on LPC curves  LPPD  (fold-flip: a further multiplier at -1)
 //                  LPNS  (fold-Neimark-Sacker: a pair on the unit circle)
 //                  R1    (1:1 resonance: a further multiplier at +1)
+//                  CPC   (cusp of cycles: the normal-form coefficient b of
+//                        cycle_normal_forms.hpp vanishes)
 //   on PD curves   R2    (1:2 resonance: a further multiplier at -1)
 //                  LPPD  (a further multiplier at +1)
 //                  PDNS  (a pair on the unit circle)
@@ -83,8 +85,9 @@ enum class CycleCodimTwoType {
   kDoubleNeimarkSacker,        // NSNS
   kGeneralisedPeriodDoubling,  // GPD
   kChenciner,                  // CH
+  kCuspOfCycles,               // CPC
 };
-// "LPPD", "LPNS", "R1", "R2", "R3", "R4", "PDNS", "NSNS", "GPD", "CH"
+// "LPPD", "LPNS", "R1", "R2", "R3", "R4", "PDNS", "NSNS", "GPD", "CH", "CPC"
 std::string ToString(CycleCodimTwoType t);
 
 struct CycleCurvePoint {
@@ -96,6 +99,9 @@ struct CycleCurvePoint {
   double arclength = 0.0;
   int step = 0;
   std::vector<double> tests;
+  // On LPC curves: the normal form of the fold of cycles (nullopt where it
+  // could not be computed).
+  std::optional<FoldOfCyclesNormalForm> fold_of_cycles;
   // On PD curves: the normal form of the period doubling (nullopt where it
   // could not be computed).
   std::optional<PeriodDoublingNormalForm> period_doubling;

@@ -115,6 +115,8 @@ struct CyclePoint {
   double arclength = 0.0;
   int step = 0;
   CyclePointType type = CyclePointType::kRegular;
+  // At a located fold of cycles: its normal form (cycle_normal_forms.hpp).
+  std::optional<FoldOfCyclesNormalForm> fold_of_cycles;
   // At a located period doubling: its normal form (cycle_normal_forms.hpp),
   // whose sign says whether the period-doubled orbit is stable.
   std::optional<PeriodDoublingNormalForm> period_doubling;

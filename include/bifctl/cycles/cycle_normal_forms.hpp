@@ -1,7 +1,7 @@
-// The normal form of a period doubling of cycles by periodic normalisation
+// The normal forms of the bifurcations of cycles by periodic normalisation
 // (Kuznetsov, Govaerts, Doedel and Dhooge, SIAM J. Numer. Anal. 43, 2005;
-// after Iooss 1988). Near the orbit x0(t) of period T, on the centre
-// manifold x = x0(tau) + xi v(tau) + (1/2) xi^2 h2(tau) + ...,
+// after Iooss 1988). A period doubling: near the orbit x0(t) of period T,
+// on the centre manifold x = x0(tau) + xi v(tau) + (1/2) xi^2 h2(tau) + ...,
 //   d tau / dt = 1 + a xi^2 + ...,   d xi / dt = c xi^3 + ...,
 // with v' = A(t) v, v(T) = -v(0), int_0^T v.v dt = 1 (A = f_x(x0(t)), B and C
 // the second and third derivatives of f along the orbit). With the adjoint
@@ -40,6 +40,37 @@ struct PeriodDoublingNormalForm {
   // period-2 orbit)" or "degenerate (c = 0 within rounding)".
   std::string Verdict() const;
 };
+
+// The normal form of a fold of cycles (LPC), by the same periodic
+// normalisation: on x = x0(tau) + xi v(tau) + ...,
+//   d tau / dt = 1 - xi + ...,   d xi / dt = b xi^2 + ...,
+// with v the Jordan chain of the double multiplier 1: v' = A v + f(x0), v
+// periodic, int_0^T v.f(x0) dt = 0; phi* the periodic adjoint
+// eigenfunction (at a fold int_0^T phi*.f(x0) dt = 0), int_0^T phi*.v dt =
+// 1. The solvability of the xi^2 terms gives
+//   b = int_0^T phi*.((1/2) B(v, v) + A v) dt.
+// xi > 0 is an orbit of longer period (T / (1 - xi)). b != 0: two orbits
+// meet and vanish; of the two, the one of longer period attracts in the
+// critical direction when b < 0, the one of shorter period when b > 0.
+// b = 0: a cusp of cycles (CPC), where three orbits meet.
+struct FoldOfCyclesNormalForm {
+  double b = 0.0;      // the quadratic coefficient (1 / time units of the model)
+  double scale = 0.0;  // the size of the terms whose sum is b
+  // |int phi*.f dt| / (|phi*| |f|): zero at an exact fold, its size the
+  // distance of the orbit from one.
+  double fold_residual = 0.0;
+  bool degenerate() const { return !(std::abs(b) > 1e-8 * scale); }
+  // "the longer-period orbit attracts (b < 0)", "the shorter-period orbit
+  // attracts (b > 0)" or "degenerate (b = 0 within rounding: a cusp of
+  // cycles)".
+  std::string Verdict() const;
+};
+
+// At a fold of cycles. NumericalError when the multiplier 1 is not double
+// with a Jordan block (no fold, or a semisimple pair as with a period
+// independent of the amplitude) or a solve is singular.
+FoldOfCyclesNormalForm ComputeFoldOfCyclesNormalForm(const Model& model, const OperatingPoint& at,
+                                                     const PeriodicOrbit& orbit);
 
 // The normal form of a Neimark-Sacker (torus) bifurcation of cycles, by the
 // same periodic normalisation: with the Floquet multipliers e^(+-i theta)
