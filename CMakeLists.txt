@@ -135,6 +135,21 @@ foreach(module ${BIFCTL_SKIP_MODULES})
 endforeach()
 add_library(bifctl_lib ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
+# The library compiled as batches of its sources ("unity" files): the
+# headers and the template code they instantiate (Eigen above all) are
+# compiled once a batch instead of once a file, a third less compile time
+# (measured on src/cycles under the sanitizers: 323 against 514 CPU s).
+# scripts/bootstrap.sh turns it on; an edit then recompiles its batch.
+option(BIFCTL_UNITY_BUILD "Compile the library in batches of sources (faster full builds)" OFF)
+if(BIFCTL_UNITY_BUILD)
+  set_target_properties(bifctl_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # Apart: f16.cpp, whose enumerators share names with those of
+  # aircraft_definition.hpp; the generated chart library (one large
+  # string); toml++'s implementation, which must see toml.h first.
+  set_source_files_properties(src/aircraft/f16.cpp ${BIFCTL_GENERATED}/plotly_js.cpp
+                              cmake/toml_implementation.cpp
+                              PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 target_include_directories(bifctl_lib PUBLIC include PRIVATE ${BIFCTL_GENERATED})
 # fmt comes from its shared library and toml++ is compiled once
 # (cmake/toml_implementation.cpp) instead of in every file that includes

@@ -44,7 +44,13 @@ target_include_directories(fuzz_bifctl PUBLIC ${BIFCTL_ROOT}/include
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(fuzz_bifctl PUBLIC Eigen3::Eigen fmt::fmt)
 target_compile_definitions(fuzz_bifctl PRIVATE TOML_HEADER_ONLY=0)
-target_compile_options(fuzz_bifctl PUBLIC -O1 -g ${SANITIZERS} -fsanitize=fuzzer-no-link)
+target_compile_options(fuzz_bifctl PUBLIC -O1 -g1 ${SANITIZERS} -fsanitize=fuzzer-no-link)
+# In batches, as the main build with BIFCTL_UNITY_BUILD (apart: f16.cpp,
+# whose enumerators share names with aircraft_definition.hpp's, and toml++'s
+# implementation, which must see toml.h first).
+set_target_properties(fuzz_bifctl PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+set_source_files_properties(${BIFCTL_ROOT}/src/aircraft/f16.cpp toml_implementation.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_options(fuzz_bifctl PUBLIC ${SANITIZERS})
 
 find_package(nlohmann_json REQUIRED)

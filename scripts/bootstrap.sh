@@ -38,7 +38,9 @@ if [ ! -f web/node_modules/plotly.js-cartesian-dist-min/plotly-cartesian.min.js 
 fi
 
 build_dir="${BIFCTL_BUILD_DIR:-build}"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# BIFCTL_UNITY_BUILD: the library compiled in batches of sources, a third
+# less compile time for a full build (CMakeLists.txt).
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DBIFCTL_UNITY_BUILD=ON >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"
 
 case "$mode" in
@@ -95,7 +97,7 @@ case "$mode" in
     # benchmarks: any finding fails its test. Leaks are findings too.
     sanitize_dir="${build_dir}-sanitize"
     cmake -S . -B "$sanitize_dir" -DCMAKE_BUILD_TYPE=Release -DBIFCTL_SANITIZE=ON \
-      -DBIFCTL_BUILD_BENCHMARKS=OFF >/dev/null
+      -DBIFCTL_BUILD_BENCHMARKS=OFF -DBIFCTL_UNITY_BUILD=ON >/dev/null
     cmake --build "$sanitize_dir" -j"$(nproc)"
     (cd "$sanitize_dir" &&
       ASAN_OPTIONS=detect_leaks=1 \

@@ -348,5 +348,47 @@ TEST_F(Auto07pCyclesTest, QuinticFoldOfCyclesCurve) {
   }
 }
 
+// HP115's curve of folds of cycles in (alpha, n3), from the fold of the
+// wing-rock orbits at n3 = -1 (alpha = 0.2687): AUTO's UZ points on both
+// sides of the start, and the end at the generalised Hopf point of the Hopf
+// curve (n3 = -1.3486), where AUTO's run towards it stops too.
+TEST_F(Auto07pCyclesTest, Hp115FoldOfCyclesCurveInAlphaAndN3) {
+  ModelPtr model = LoadModel("hp115");
+  const AutoResult a = RunAuto("hp115 --set 'PAR = {2: -1.0}' --curve 2 LP -1.3,-1.2,-0.8,-0.7", 4);
+  OperatingPoint at = testing::DefaultsWith(*model, "n3", -1.0);
+  at.p[model->info().ParameterIndex("alpha")] = 0.2753;
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, at, 0);
+  CycleOptions o = Options(50, 0.1, 0.6, {});
+  const CycleBranch b = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+  int fold = -1;
+  for (int i : b.special)
+    if (b.points[i].type == CyclePointType::kFold) fold = i;
+  ASSERT_GE(fold, 0);
+  ASSERT_TRUE(b.points[fold].fold_of_cycles.has_value());
+  CycleCurveOptions options;
+  options.first_min = 0.1, options.first_max = 0.6;
+  options.second_min = -1.5, options.second_max = -0.65;
+  options.second_values = {-1.3, -1.2, -0.8, -0.7};
+  options.newton_tolerance = 1e-10;
+  options.max_step = 0.02;
+  const CycleCurve curve =
+      ContinueCycleCurve(model, b, fold, model->info().ParameterIndex("n3"), options);
+  CompareCurve(a, curve, 4);
+  // The end at the GH point: bifctl's last two points bracket AUTO's end.
+  ASSERT_EQ(curve.ends.size(), 2u);
+  EXPECT_EQ(curve.ends.front().first, CycleCurveTermination::kEquilibrium);
+  double auto_end = 0.0;
+  for (const AutoCurvePoint& c : a.curve)
+    if (c.run == 5 && c.type == "EP") auto_end = c.second;
+  EXPECT_NEAR(auto_end, -1.34855, 5e-5);
+  EXPECT_NEAR(curve.points.front().second, auto_end, 5e-5);
+  // Along the curve the fold's coefficient stays positive (the orbit of
+  // shorter period attracts) and falls towards the GH point.
+  for (const CycleCurvePoint& p : curve.points) {
+    ASSERT_TRUE(p.fold_of_cycles.has_value());
+    EXPECT_GT(p.fold_of_cycles->b, 0.0);
+  }
+}
+
 }  // namespace
 }  // namespace bifctl

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "bifctl/io/cycle_json.hpp"
+#include "bifctl/io/cycle_text.hpp"
 #include "bifctl/io/json.hpp"
 #include "bifctl/io/text.hpp"
 
@@ -25,15 +26,6 @@ double LargestAmplitude(const CycleCurvePoint& p) {
   double a = 0.0;
   for (int k = 0; k < p.measures.maximum.size(); ++k) a = std::max(a, p.measures.Amplitude(k));
   return a;
-}
-
-std::string Multipliers(const FloquetMultipliers& m) {
-  std::string out;
-  for (int k = 0; k < m.values.size(); ++k) {
-    if (k == m.trivial) continue;
-    out += (out.empty() ? "" : ", ") + FormatComplex(m.values[k], 6);
-  }
-  return out;
 }
 
 std::string CodimTwoLabel(const CycleCurve& curve, const CycleCodimTwoPoint& c) {
@@ -94,7 +86,7 @@ std::string FormatCycleCurve(const ModelInfo& info, const CycleCurve& curve,
       const CycleCurvePoint& p = curve.points[c.index];
       out += fmt::format("    {:<5} {} = {:.10g}, {} = {:.10g}, period {:.8g}; multipliers {}{}\n",
                          CodimTwoLabel(curve, c), curve.first_name, p.first, curve.second_name,
-                         p.second, p.period, Multipliers(p.multipliers),
+                         p.second, p.period, FormatNontrivialMultipliers(p.multipliers),
                          c.located ? "" : "  (not located: " + c.note + ")");
     }
   }

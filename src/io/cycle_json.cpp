@@ -5,34 +5,23 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bifctl/io/json.hpp"
+
 namespace bifctl {
 
 using nlohmann::json;
-
-namespace {
-
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json ByName(const std::vector<Symbol>& symbols, const Eigen::VectorXd& v) {
-  json o = json::object();
-  for (size_t i = 0; i < symbols.size() && i < static_cast<size_t>(v.size()); ++i)
-    o[symbols[i].name] = Number(v[i]);
-  return o;
-}
-
-}  // namespace
 
 json ToJson(const ModelInfo& info, const PeriodicOrbit& orbit) {
   json times = json::array(), states = json::object();
   for (int c = 0; c < orbit.node_count(); ++c) times.push_back(orbit.NodeTime(c) * orbit.period);
   for (int k = 0; k < orbit.dimension(); ++k) {
     json values = json::array();
-    for (int c = 0; c < orbit.node_count(); ++c) values.push_back(Number(orbit.nodes(k, c)));
+    for (int c = 0; c < orbit.node_count(); ++c) values.push_back(JsonNumber(orbit.nodes(k, c)));
     states[info.states[k].name] = values;
   }
   json mesh = json::array();
   for (int j = 0; j < orbit.mesh.size(); ++j) mesh.push_back(orbit.mesh[j]);
-  return {{"period", Number(orbit.period)},
+  return {{"period", JsonNumber(orbit.period)},
           {"ntst", orbit.ntst()},
           {"ncol", orbit.ncol},
           {"mesh", mesh},
@@ -49,26 +38,26 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
   for (const CyclePoint& p : branch.points) {
     json amplitude = json::object();
     for (int k = 0; k < info.state_count(); ++k)
-      amplitude[info.states[k].name] = Number(p.Amplitude(k));
+      amplitude[info.states[k].name] = JsonNumber(p.Amplitude(k));
     json multipliers = json::array();
     for (int k = 0; k < p.multipliers.values.size(); ++k)
-      multipliers.push_back({{"re", Number(p.multipliers.values[k].real())},
-                             {"im", Number(p.multipliers.values[k].imag())},
-                             {"abs", Number(std::abs(p.multipliers.values[k]))},
+      multipliers.push_back({{"re", JsonNumber(p.multipliers.values[k].real())},
+                             {"im", JsonNumber(p.multipliers.values[k].imag())},
+                             {"abs", JsonNumber(std::abs(p.multipliers.values[k]))},
                              {"trivial", k == p.multipliers.trivial}});
     json j = {{"type", ToString(p.type)},
-              {"parameter", Number(p.parameter)},
-              {"period", Number(p.period())},
-              {"minimum", ByName(info.states, p.measures.minimum)},
-              {"maximum", ByName(info.states, p.measures.maximum)},
+              {"parameter", JsonNumber(p.parameter)},
+              {"period", JsonNumber(p.period())},
+              {"minimum", JsonByName(info.states, p.measures.minimum)},
+              {"maximum", JsonByName(info.states, p.measures.maximum)},
               {"amplitude", amplitude},
-              {"l2_norm", Number(p.measures.l2_norm)},
+              {"l2_norm", JsonNumber(p.measures.l2_norm)},
               {"multipliers", multipliers},
-              {"trivial_multiplier_error", Number(p.multipliers.trivial_error)},
+              {"trivial_multiplier_error", JsonNumber(p.multipliers.trivial_error)},
               {"unstable_count", p.multipliers.unstable_count},
               {"stability", ToString(p.multipliers.stability)},
-              {"parameter_rate", Number(p.parameter_rate)},
-              {"arclength", Number(p.arclength)},
+              {"parameter_rate", JsonNumber(p.parameter_rate)},
+              {"arclength", JsonNumber(p.arclength)},
               {"step", p.step}};
     if (with_orbits) j["orbit"] = ToJson(info, p.orbit);
     points.push_back(j);
@@ -77,10 +66,10 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
   for (int i : branch.special) {
     json sp = {{"index", i},
                {"type", ToString(branch.points[i].type)},
-               {"parameter", Number(branch.points[i].parameter)},
-               {"period", Number(branch.points[i].period())}};
+               {"parameter", JsonNumber(branch.points[i].parameter)},
+               {"period", JsonNumber(branch.points[i].period())}};
     if (const auto& nf = branch.points[i].fold_of_cycles) {
-      sp["normal_form"] = {{"b", Number(nf->b)},
+      sp["normal_form"] = {{"b", JsonNumber(nf->b)},
                            {"degenerate", nf->degenerate()},
                            {"verdict", nf->Verdict()},
                            {"conventions",
@@ -88,8 +77,8 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
                             "+ f (periodic normalisation)"}};
     }
     if (const auto& nf = branch.points[i].period_doubling) {
-      sp["normal_form"] = {{"c", Number(nf->c)},
-                           {"a", Number(nf->a)},
+      sp["normal_form"] = {{"c", JsonNumber(nf->c)},
+                           {"a", JsonNumber(nf->a)},
                            {"degenerate", nf->degenerate()},
                            {"verdict", nf->Verdict()},
                            {"conventions",
@@ -97,10 +86,10 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
                             "int_0^T |v|^2 dt = 1 (periodic normalisation)"}};
     }
     if (const auto& nf = branch.points[i].neimark_sacker) {
-      sp["normal_form"] = {{"d_re", Number(nf->d.real())},
-                           {"d_im", Number(nf->d.imag())},
-                           {"a", Number(nf->a)},
-                           {"theta", Number(nf->theta)},
+      sp["normal_form"] = {{"d_re", JsonNumber(nf->d.real())},
+                           {"d_im", JsonNumber(nf->d.imag())},
+                           {"a", JsonNumber(nf->a)},
+                           {"theta", JsonNumber(nf->theta)},
                            {"degenerate", nf->degenerate()},
                            {"verdict", nf->Verdict()},
                            {"conventions",
@@ -114,8 +103,8 @@ json ToJson(const ModelInfo& info, const CycleBranch& branch, bool with_orbits) 
           {"termination", ToString(branch.termination)},
           {"message", branch.message},
           {"warnings", branch.warnings},
-          {"fixed_parameters", ByName(info.parameters, branch.base.p)},
-          {"inputs", ByName(info.inputs, branch.base.u)},
+          {"fixed_parameters", JsonByName(info.parameters, branch.base.p)},
+          {"inputs", JsonByName(info.inputs, branch.base.u)},
           {"conventions",
            {{"amplitude", "(max - min) / 2 of each state over the orbit"},
             {"l2_norm", "sqrt(int_0^1 |x(s T)|^2 ds), as AUTO-07p"},

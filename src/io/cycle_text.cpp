@@ -9,7 +9,13 @@ namespace bifctl {
 
 namespace {
 
-std::string Multipliers(const FloquetMultipliers& m) {
+std::string StabilityWord(Stability s) {
+  return s == Stability::kStable ? "yes" : s == Stability::kNeutral ? "neutral" : "no";
+}
+
+}  // namespace
+
+std::string FormatNontrivialMultipliers(const FloquetMultipliers& m) {
   std::string out;
   for (int k = 0; k < m.values.size(); ++k) {
     if (k == m.trivial) continue;
@@ -23,12 +29,6 @@ std::string Multipliers(const FloquetMultipliers& m) {
   }
   return out;
 }
-
-std::string StabilityWord(Stability s) {
-  return s == Stability::kStable ? "yes" : s == Stability::kNeutral ? "neutral" : "no";
-}
-
-}  // namespace
 
 std::string FormatCycleBranch(const ModelInfo& info, const CycleBranch& branch, int every) {
   const int total = static_cast<int>(branch.points.size());
@@ -60,9 +60,9 @@ std::string FormatCycleBranch(const ModelInfo& info, const CycleBranch& branch, 
     out += "  special points:\n";
     for (int i : branch.special) {
       const CyclePoint& p = branch.points[i];
-      out +=
-          fmt::format("    {:<4} {} = {:.10g}  period {:.10g}  multipliers {}\n", ToString(p.type),
-                      branch.parameter_name, p.parameter, p.period(), Multipliers(p.multipliers));
+      out += fmt::format("    {:<4} {} = {:.10g}  period {:.10g}  multipliers {}\n",
+                         ToString(p.type), branch.parameter_name, p.parameter, p.period(),
+                         FormatNontrivialMultipliers(p.multipliers));
       if (p.fold_of_cycles)
         out += fmt::format("         normal form: b = {:.8g}: {}\n", p.fold_of_cycles->b,
                            p.fold_of_cycles->Verdict());

@@ -29,18 +29,14 @@ json JsonByName(const std::vector<Symbol>& symbols, const Eigen::VectorXd& v) {
 
 namespace {
 
-json Number(double v) { return JsonNumber(v); }
-json Complex(std::complex<double> z) { return JsonComplex(z); }
-json ComplexList(const Eigen::VectorXcd& v) { return JsonComplexList(v); }
-
 template <class Vector>
 json ByName(const std::vector<Symbol>& symbols, const Vector& v) {
   json o = json::object();
   for (size_t i = 0; i < symbols.size() && i < static_cast<size_t>(v.size()); ++i) {
     if constexpr (std::is_same_v<typename Vector::Scalar, double>) {
-      o[symbols[i].name] = Number(v[i]);
+      o[symbols[i].name] = JsonNumber(v[i]);
     } else {
-      o[symbols[i].name] = Complex(v[i]);
+      o[symbols[i].name] = JsonComplex(v[i]);
     }
   }
   return o;
@@ -50,7 +46,7 @@ json SymbolList(const std::vector<Symbol>& symbols, const char* value_key) {
   json a = json::array();
   for (const auto& s : symbols) {
     json o = {{"name", s.name}, {"unit", s.unit}, {"description", s.description}};
-    if (value_key) o[value_key] = Number(s.value);
+    if (value_key) o[value_key] = JsonNumber(s.value);
     a.push_back(o);
   }
   return a;
@@ -75,9 +71,9 @@ json ToJson(const ModelInfo& info, const EquilibriumResult& e) {
           {"state", ByName(info.states, e.point.x)},
           {"parameters", ByName(info.parameters, e.point.p)},
           {"inputs", ByName(info.inputs, e.point.u)},
-          {"residual", Number(e.residual)},
+          {"residual", JsonNumber(e.residual)},
           {"iterations", e.iterations},
-          {"eigenvalues", ComplexList(e.spectrum.eigenvalues)},
+          {"eigenvalues", JsonComplexList(e.spectrum.eigenvalues)},
           {"unstable_count", e.spectrum.unstable_count},
           {"stability", ToString(e.spectrum.stability)}};
 }
@@ -86,12 +82,12 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
   json points = json::array();
   for (const auto& p : branch.points) {
     points.push_back({{"type", ToString(p.type)},
-                      {"parameter", Number(p.parameter)},
+                      {"parameter", JsonNumber(p.parameter)},
                       {"state", ByName(info.states, p.x)},
-                      {"norm", Number(p.x.norm())},
-                      {"arclength", Number(p.arclength)},
+                      {"norm", JsonNumber(p.x.norm())},
+                      {"arclength", JsonNumber(p.arclength)},
                       {"step", p.step},
-                      {"eigenvalues", ComplexList(p.eigenvalues)},
+                      {"eigenvalues", JsonComplexList(p.eigenvalues)},
                       {"unstable_count", p.unstable_count},
                       {"stability", ToString(p.stability)}});
   }
@@ -100,11 +96,11 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
     const BranchPoint& p = branch.points[i];
     json sp = {{"index", i},
                {"type", ToString(p.type)},
-               {"parameter", Number(p.parameter)},
+               {"parameter", JsonNumber(p.parameter)},
                {"located", p.located}};
     if (!p.located) {
-      sp["bracket"] = {Number(p.bracket_low), Number(p.bracket_high)};
-      sp["test_function"] = {Number(p.psi_low), Number(p.psi_high)};
+      sp["bracket"] = {JsonNumber(p.bracket_low), JsonNumber(p.bracket_high)};
+      sp["test_function"] = {JsonNumber(p.psi_low), JsonNumber(p.psi_high)};
     }
     if (p.type == PointType::kHopf) {
       sp["multiplicity"] = p.multiplicity;
@@ -126,13 +122,13 @@ json ToJson(const ModelInfo& info, const Branch& branch) {
 json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
   json j = {{"type", "HB"},
             {"parameter", h.parameter_name},
-            {"mu_c", Number(h.mu_c)},
+            {"mu_c", JsonNumber(h.mu_c)},
             {"state", ByName(info.states, h.point.x)},
-            {"omega", Number(h.omega)},
-            {"period", Number(h.period())},
-            {"transversality", Number(h.transversality)},
-            {"frequency_rate", Number(h.frequency_rate)},
-            {"noncritical_eigenvalues", ComplexList(h.noncritical_eigenvalues)},
+            {"omega", JsonNumber(h.omega)},
+            {"period", JsonNumber(h.period())},
+            {"transversality", JsonNumber(h.transversality)},
+            {"frequency_rate", JsonNumber(h.frequency_rate)},
+            {"noncritical_eigenvalues", JsonComplexList(h.noncritical_eigenvalues)},
             {"normalise_component", info.states[h.normalise_component].name},
             {"normalise_requested", info.states[h.requested_component].name},
             {"other_unstable_count", h.other_unstable_count},
@@ -141,10 +137,10 @@ json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
             {"l", ByName(info.states, h.l)},
             {"a", ByName(info.states, h.a)},
             {"b", ByName(info.states, h.b)},
-            {"c1", Complex(h.c1)},
-            {"beta2", Number(h.beta2)},
-            {"beta2_scale", Number(h.beta2_scale)},
-            {"l1_kuznetsov", Number(h.l1)},
+            {"c1", JsonComplex(h.c1)},
+            {"beta2", JsonNumber(h.beta2)},
+            {"beta2_scale", JsonNumber(h.beta2_scale)},
+            {"l1_kuznetsov", JsonNumber(h.l1)},
             {"criticality", ToString(h.criticality())},
             {"nearly_degenerate", h.nearly_degenerate()},
             {"transversal", h.transversal()},
@@ -160,8 +156,8 @@ json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
               {"tau2", "T = (2 pi/omega)(1 + tau2 eps^2)"},
               {"orbit", "x(t) ~ x_c + eps Re(r exp(i omega t))"}}}};
   if (h.predicts_orbits()) {
-    j["mu2"] = Number(h.mu2);
-    j["tau2"] = Number(h.tau2);
+    j["mu2"] = JsonNumber(h.mu2);
+    j["tau2"] = JsonNumber(h.tau2);
     j["orbit_side"] = h.side() > 0 ? "above" : "below";
   }
   return j;
@@ -170,31 +166,31 @@ json ToJson(const ModelInfo& info, const HopfNormalForm& h) {
 json ToJson(const ModelInfo& info, const FoldNormalForm& f) {
   return {{"type", "LP"},
           {"parameter", f.parameter_name},
-          {"mu_c", Number(f.mu_c)},
+          {"mu_c", JsonNumber(f.mu_c)},
           {"state", ByName(info.states, f.point.x)},
           {"r", ByName(info.states, f.vectors.r)},
           {"l", ByName(info.states, f.vectors.l)},
-          {"noncritical_eigenvalues", ComplexList(f.vectors.noncritical_eigenvalues)},
-          {"l_Q0_rr", Number(f.l_q0_rr)},
-          {"l_f_mu", Number(f.l_f_mu)},
-          {"curvature", Number(f.curvature())}};
+          {"noncritical_eigenvalues", JsonComplexList(f.vectors.noncritical_eigenvalues)},
+          {"l_Q0_rr", JsonNumber(f.l_q0_rr)},
+          {"l_f_mu", JsonNumber(f.l_f_mu)},
+          {"curvature", JsonNumber(f.curvature())}};
 }
 
 json ToJson(const ModelInfo& info, const BranchPointNormalForm& b) {
   json j = {{"type", "BP"},
             {"kind", ToString(b.kind)},
             {"parameter", b.parameter_name},
-            {"mu_c", Number(b.mu_c)},
+            {"mu_c", JsonNumber(b.mu_c)},
             {"state", ByName(info.states, b.point.x)},
             {"r", ByName(info.states, b.vectors.r)},
             {"l", ByName(info.states, b.vectors.l)},
-            {"noncritical_eigenvalues", ComplexList(b.vectors.noncritical_eigenvalues)},
-            {"transversality", Number(b.transversality)},
-            {"beta1", Number(b.beta1)},
-            {"mu1", Number(b.mu1)}};
+            {"noncritical_eigenvalues", JsonComplexList(b.vectors.noncritical_eigenvalues)},
+            {"transversality", JsonNumber(b.transversality)},
+            {"beta1", JsonNumber(b.beta1)},
+            {"mu1", JsonNumber(b.mu1)}};
   if (b.kind == BranchPointKind::kPitchfork) {
-    j["beta2"] = Number(b.beta2);
-    j["mu2"] = Number(b.mu2);
+    j["beta2"] = JsonNumber(b.beta2);
+    j["mu2"] = JsonNumber(b.mu2);
   }
   return j;
 }
@@ -203,10 +199,10 @@ json ToJson(const std::vector<HopfSensitivity>& rows) {
   json a = json::array();
   for (const auto& r : rows) {
     a.push_back({{"parameter", r.parameter},
-                 {"value", Number(r.value)},
-                 {"dmu_c", Number(r.dmu_c)},
-                 {"dbeta2", Number(r.dbeta2)},
-                 {"d2beta2", Number(r.d2beta2)}});
+                 {"value", JsonNumber(r.value)},
+                 {"dmu_c", JsonNumber(r.dmu_c)},
+                 {"dbeta2", JsonNumber(r.dbeta2)},
+                 {"d2beta2", JsonNumber(r.d2beta2)}});
   }
   return a;
 }

@@ -24,11 +24,9 @@ constexpr const char* kRunColours[] = {"#1f5fa8", "#c62828", "#2a9d3c", "#7b3fa0
 
 const char* Pick(const char* const* colours, size_t count, size_t k) { return colours[k % count]; }
 
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 std::string Format(double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : "none"; }
 
-std::string FormatComplex(std::complex<double> z) {
+std::string FormatComplexOrNone(std::complex<double> z) {
   if (z.imag() == 0.0) return Format(z.real());
   return fmt::format("{} {} {}i", Format(z.real()), z.imag() < 0 ? "-" : "+",
                      Format(std::abs(z.imag())));
@@ -59,7 +57,7 @@ std::vector<std::string> NormalFormLines(const json& nf) {
     if (v.is_string()) return v.get<std::string>();
     if (v.is_object() && v.contains("re") && v.contains("im") && v["re"].is_number() &&
         v["im"].is_number())
-      return FormatComplex({v["re"].get<double>(), v["im"].get<double>()});
+      return FormatComplexOrNone({v["re"].get<double>(), v["im"].get<double>()});
     return "";
   };
   if (nf.contains("mu_c")) lines.push_back(fmt::format("mu_c = {}", value_text(nf["mu_c"])));
@@ -110,7 +108,7 @@ std::vector<int> RunsOf(const std::vector<Stability>& stability, bool stable_tra
 
 json Pick(const std::vector<int>& indices, const std::function<double(int)>& value) {
   json out = json::array();
-  for (int i : indices) out.push_back(i < 0 ? json(nullptr) : Number(value(i)));
+  for (int i : indices) out.push_back(i < 0 ? json(nullptr) : JsonNumber(value(i)));
   return out;
 }
 
@@ -168,7 +166,8 @@ std::vector<std::string> CyclePointLines(const ModelInfo& info, const CycleBranc
   const Eigen::VectorXcd multipliers = p.multipliers.Nontrivial();
   for (int k = 0; k < multipliers.size(); ++k)
     lines.push_back(fmt::format("multiplier {} = {} (|mu| = {})", k + 1,
-                                FormatComplex(multipliers[k]), Format(std::abs(multipliers[k]))));
+                                FormatComplexOrNone(multipliers[k]),
+                                Format(std::abs(multipliers[k]))));
   return lines;
 }
 
@@ -303,7 +302,7 @@ ReportPlot BifurcationDiagramPlot(const std::vector<BifurcationStudy>& studies,
         const Branch& branch = study.branches.at(b);
         where.emplace_back(b, i);
         const std::string label = nf.value("label", "");
-        x.push_back(Number(branch.points.at(i).parameter));
+        x.push_back(JsonNumber(branch.points.at(i).parameter));
         text.push_back(EscapeHtml(label));
         std::vector<std::string> lines = {WithPrefix(study.name, label)};
         for (auto& line : NormalFormLines(nf)) lines.push_back(std::move(line));
@@ -313,7 +312,7 @@ ReportPlot BifurcationDiagramPlot(const std::vector<BifurcationStudy>& studies,
       auto y = [&study, where](const AxisChoice& c) {
         json out = json::array();
         for (const auto& [b, i] : where)
-          out.push_back(Number(EquilibriumValue(study.info, study.branches[b].points[i], c)));
+          out.push_back(JsonNumber(EquilibriumValue(study.info, study.branches[b].points[i], c)));
         return out;
       };
       plot.traces.push_back({{"type", "scatter"},
@@ -343,7 +342,7 @@ ReportPlot BifurcationDiagramPlot(const std::vector<BifurcationStudy>& studies,
         const CycleBranch& cycles = study.cycles[b];
         const std::string type = ToString(cycles.points[i].type);
         const std::string label = fmt::format("{}{}", type, ++counts[type]);
-        x.push_back(Number(cycles.points[i].parameter));
+        x.push_back(JsonNumber(cycles.points[i].parameter));
         text.push_back(EscapeHtml(label));
         std::vector<std::string> lines = {WithPrefix(study.name, label)};
         for (auto& line : CyclePointLines(study.info, cycles, i)) lines.push_back(std::move(line));
@@ -353,7 +352,7 @@ ReportPlot BifurcationDiagramPlot(const std::vector<BifurcationStudy>& studies,
       auto y = [&study, orbit_points](const AxisChoice& c) {
         json out = json::array();
         for (const auto& [b, i] : orbit_points)
-          out.push_back(Number(OrbitValue(study.info, study.cycles[b].points[i], c, true)));
+          out.push_back(JsonNumber(OrbitValue(study.info, study.cycles[b].points[i], c, true)));
         return out;
       };
       plot.traces.push_back(
@@ -468,19 +467,19 @@ ReportPlot EigenvalueLocusPlot(const ModelInfo& info, const std::vector<Branch>&
     json re = json::array(), im = json::array(), colour = json::array(), hover = json::array();
     for (const BranchPoint& p : branch.points) {
       for (int k = 0; k < p.eigenvalues.size(); ++k) {
-        re.push_back(Number(p.eigenvalues[k].real()));
-        im.push_back(Number(p.eigenvalues[k].imag()));
-        colour.push_back(Number(p.parameter));
+        re.push_back(JsonNumber(p.eigenvalues[k].real()));
+        im.push_back(JsonNumber(p.eigenvalues[k].imag()));
+        colour.push_back(JsonNumber(p.parameter));
         hover.push_back(
             EscapeHtml(fmt::format("{} = {}<br>lambda = {}", branch.parameter_name,
-                                   Format(p.parameter), FormatComplex(p.eigenvalues[k]))));
+                                   Format(p.parameter), FormatComplexOrNone(p.eigenvalues[k]))));
         if (p.type == PointType::kFold || p.type == PointType::kHopf ||
             p.type == PointType::kBranchPoint) {
-          special_re.push_back(Number(p.eigenvalues[k].real()));
-          special_im.push_back(Number(p.eigenvalues[k].imag()));
+          special_re.push_back(JsonNumber(p.eigenvalues[k].real()));
+          special_im.push_back(JsonNumber(p.eigenvalues[k].imag()));
           special_hover.push_back(EscapeHtml(
               fmt::format("{} at {} = {}<br>lambda = {}", ToString(p.type), branch.parameter_name,
-                          Format(p.parameter), FormatComplex(p.eigenvalues[k]))));
+                          Format(p.parameter), FormatComplexOrNone(p.eigenvalues[k]))));
         }
       }
     }
@@ -561,10 +560,10 @@ ReportPlot FloquetPlot(const ModelInfo& info, const std::vector<CycleBranch>& cy
         if (!std::isfinite(std::abs(m[k])) || std::abs(m[k]) > 1e6) continue;
         re.push_back(m[k].real());
         im.push_back(m[k].imag());
-        colour.push_back(Number(p.parameter));
+        colour.push_back(JsonNumber(p.parameter));
         hover.push_back(EscapeHtml(fmt::format(
             "{} = {}, period {}<br>mu = {} (|mu| = {})", c.parameter_name, Format(p.parameter),
-            Format(p.period()), FormatComplex(m[k]), Format(std::abs(m[k])))));
+            Format(p.period()), FormatComplexOrNone(m[k]), Format(std::abs(m[k])))));
       }
     }
     json marker = {
@@ -598,7 +597,7 @@ ReportPlot TimeHistoryPlot(const ModelInfo& info, const SimulationResult& run,
   plot.id = id;
   for (int k = 0; k < info.state_count() && k < run.states.cols(); ++k) {
     json y = json::array();
-    for (Eigen::Index r = 0; r < run.states.rows(); ++r) y.push_back(Number(run.states(r, k)));
+    for (Eigen::Index r = 0; r < run.states.rows(); ++r) y.push_back(JsonNumber(run.states(r, k)));
     plot.traces.push_back(
         {{"type", "scatter"},
          {"mode", "lines"},
@@ -631,8 +630,8 @@ ReportPlot PhasePortraitPlot(const ModelInfo& info, const SimulationResult& run,
   plot.id = id;
   json x = json::array(), y = json::array();
   for (Eigen::Index r = 0; r < run.states.rows(); ++r) {
-    x.push_back(Number(run.states(r, a)));
-    y.push_back(Number(run.states(r, b)));
+    x.push_back(JsonNumber(run.states(r, a)));
+    y.push_back(JsonNumber(run.states(r, b)));
   }
   const Eigen::Index last = run.states.rows() - 1;
   plot.traces.push_back({{"type", "scatter"},
@@ -645,14 +644,14 @@ ReportPlot PhasePortraitPlot(const ModelInfo& info, const SimulationResult& run,
     plot.traces.push_back({{"type", "scatter"},
                            {"mode", "markers"},
                            {"name", fmt::format("start (t = {})", Format(run.times.front()))},
-                           {"x", json::array({Number(run.states(0, a))})},
-                           {"y", json::array({Number(run.states(0, b))})},
+                           {"x", json::array({JsonNumber(run.states(0, a))})},
+                           {"y", json::array({JsonNumber(run.states(0, b))})},
                            {"marker", {{"size", 10}, {"color", "#2a9d3c"}, {"symbol", "circle"}}}});
     plot.traces.push_back({{"type", "scatter"},
                            {"mode", "markers"},
                            {"name", fmt::format("end (t = {})", Format(run.times.back()))},
-                           {"x", json::array({Number(run.states(last, a))})},
-                           {"y", json::array({Number(run.states(last, b))})},
+                           {"x", json::array({JsonNumber(run.states(last, a))})},
+                           {"y", json::array({JsonNumber(run.states(last, b))})},
                            {"marker", {{"size", 10}, {"color", "#c62828"}, {"symbol", "x"}}}});
   }
   plot.layout = BaseLayout(EscapeHtml(title), AxisTitle(info.states[a]), AxisTitle(info.states[b]));
@@ -755,7 +754,7 @@ ReportPlot ComparisonTimePlot(const std::vector<std::string>& names,
     const SimulationResult& run = *runs[r];
     json y = json::array();
     for (Eigen::Index k = 0; k < run.states.rows(); ++k)
-      y.push_back(Number(run.states(k, state[r])));
+      y.push_back(JsonNumber(run.states(k, state[r])));
     plot.traces.push_back(
         {{"type", "scatter"},
          {"mode", "lines"},

@@ -4,20 +4,13 @@
 
 #include <cmath>
 
+#include "bifctl/io/json.hpp"
+
 namespace bifctl {
 
 using nlohmann::json;
 
 namespace {
-
-json Number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-json ByName(const std::vector<Symbol>& symbols, const Eigen::VectorXd& v) {
-  json o = json::object();
-  for (size_t i = 0; i < symbols.size() && i < static_cast<size_t>(v.size()); ++i)
-    o[symbols[i].name] = Number(v[i]);
-  return o;
-}
 
 std::string Names(const std::vector<Symbol>& symbols) {
   std::string s;
@@ -35,36 +28,36 @@ std::string Row(const double* v, int n) {
 
 json ToJson(const ModelInfo& info, const SteadyState& s) {
   json j = {{"kind", ToString(s.kind)}, {"message", s.message}};
-  j["window"] = {Number(s.window_begin), Number(s.window_end)};
+  j["window"] = {JsonNumber(s.window_begin), JsonNumber(s.window_end)};
   switch (s.kind) {
     case SteadyStateKind::kEquilibrium: {
-      j["equilibrium"] = ByName(info.states, s.equilibrium);
+      j["equilibrium"] = JsonByName(info.states, s.equilibrium);
       j["newton_converged"] = s.newton_converged;
       if (s.newton_converged) {
         j["stability"] = ToString(s.stability);
         json e = json::array();
         for (int k = 0; k < s.eigenvalues.size(); ++k)
-          e.push_back(
-              {{"re", Number(s.eigenvalues[k].real())}, {"im", Number(s.eigenvalues[k].imag())}});
+          e.push_back({{"re", JsonNumber(s.eigenvalues[k].real())},
+                       {"im", JsonNumber(s.eigenvalues[k].imag())}});
         j["eigenvalues"] = e;
       }
       break;
     }
     case SteadyStateKind::kPeriodic:
-      j["period"] = Number(s.period);
-      j["period_spread"] = Number(s.period_spread);
-      j["orbit_mismatch"] = Number(s.orbit_mismatch);
+      j["period"] = JsonNumber(s.period);
+      j["period_spread"] = JsonNumber(s.period_spread);
+      j["orbit_mismatch"] = JsonNumber(s.orbit_mismatch);
       j["cycles"] = s.cycles;
       j["section_state"] = info.states[s.section_state].name;
-      j["section_level"] = Number(s.section_level);
-      j["section_time"] = Number(s.section_time);
-      j["section_point"] = ByName(info.states, s.section_point);
-      j["minimum"] = ByName(info.states, s.minimum);
-      j["maximum"] = ByName(info.states, s.maximum);
-      j["amplitude"] = ByName(info.states, s.amplitude);
+      j["section_level"] = JsonNumber(s.section_level);
+      j["section_time"] = JsonNumber(s.section_time);
+      j["section_point"] = JsonByName(info.states, s.section_point);
+      j["minimum"] = JsonByName(info.states, s.minimum);
+      j["maximum"] = JsonByName(info.states, s.maximum);
+      j["amplitude"] = JsonByName(info.states, s.amplitude);
       break;
     default:
-      j["time"] = Number(s.time);
+      j["time"] = JsonNumber(s.time);
       break;
   }
   return j;
@@ -74,8 +67,8 @@ json ToJson(const ModelInfo& info, const SimulationResult& r, bool samples) {
   json j;
   j["termination"] = ToString(r.termination);
   j["message"] = r.message;
-  j["t_final"] = Number(r.t_final);
-  j["x_final"] = ByName(info.states, r.x_final);
+  j["t_final"] = JsonNumber(r.t_final);
+  j["x_final"] = JsonByName(info.states, r.x_final);
   j["steady_state"] = ToJson(info, r.steady_state);
   j["stats"] = {{"accepted_steps", r.stats.accepted_steps},
                 {"rejected_steps", r.stats.rejected_steps},
@@ -84,23 +77,23 @@ json ToJson(const ModelInfo& info, const SimulationResult& r, bool samples) {
   json events = json::array();
   for (const auto& e : r.events)
     events.push_back({{"name", e.name},
-                      {"t", Number(e.t)},
-                      {"state", ByName(info.states, e.x)},
+                      {"t", JsonNumber(e.t)},
+                      {"state", JsonByName(info.states, e.x)},
                       {"stopped", e.stopped}});
   j["events"] = events;
   if (samples) {
     json columns = json::object();
     json t = json::array();
-    for (double v : r.times) t.push_back(Number(v));
+    for (double v : r.times) t.push_back(JsonNumber(v));
     columns["t"] = t;
     for (int i = 0; i < info.state_count(); ++i) {
       json c = json::array();
-      for (Eigen::Index k = 0; k < r.states.rows(); ++k) c.push_back(Number(r.states(k, i)));
+      for (Eigen::Index k = 0; k < r.states.rows(); ++k) c.push_back(JsonNumber(r.states(k, i)));
       columns[info.states[i].name] = c;
     }
     for (int i = 0; i < info.input_count(); ++i) {
       json c = json::array();
-      for (Eigen::Index k = 0; k < r.inputs.rows(); ++k) c.push_back(Number(r.inputs(k, i)));
+      for (Eigen::Index k = 0; k < r.inputs.rows(); ++k) c.push_back(JsonNumber(r.inputs(k, i)));
       columns[info.inputs[i].name] = c;
     }
     j["samples"] = columns;
