@@ -133,7 +133,15 @@ set(BIFCTL_SKIP_MODULES "" CACHE STRING "src/ subfolders to leave out of the bui
 foreach(module ${BIFCTL_SKIP_MODULES})
   list(FILTER BIFCTL_SOURCES EXCLUDE REGEX ".*/src/${module}/.*")
 endforeach()
-add_library(bifctl_lib ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
+# Under the sanitizers the library is shared: the instrumented static
+# library is 390 MB and each of the 75 test programs took 11 s to link
+# against it (1 s in the release build), 7 of the 50 minutes of CI.
+if(BIFCTL_SANITIZE)
+  set(BIFCTL_LIBRARY_TYPE SHARED)
+else()
+  set(BIFCTL_LIBRARY_TYPE STATIC)
+endif()
+add_library(bifctl_lib ${BIFCTL_LIBRARY_TYPE} ${BIFCTL_SOURCES} ${BIFCTL_GENERATED}/plotly_js.cpp)
 set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 # The library compiled as batches of its sources ("unity" files): the
 # headers and the template code they instantiate (Eigen above all) are
@@ -143,6 +151,9 @@ set_target_properties(bifctl_lib PROPERTIES OUTPUT_NAME bifctl)
 option(BIFCTL_UNITY_BUILD "Compile the library in batches of sources (faster full builds)" OFF)
 if(BIFCTL_UNITY_BUILD)
   set_target_properties(bifctl_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  # A source included into a batch counts as a header to GCC, which then
+  # warns about its classes with members of its own anonymous namespace.
+  target_compile_options(bifctl_lib PRIVATE -Wno-subobject-linkage)
   # Apart: f16.cpp, whose enumerators share names with those of
   # aircraft_definition.hpp; the generated chart library (one large
   # string); toml++'s implementation, which must see toml.h first.

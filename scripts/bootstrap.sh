@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 mode="${1:-main}"
 packages=(g++ make cmake pkg-config lld libeigen3-dev libtomlplusplus-dev libcli11-dev
-          nlohmann-json3-dev libfmt-dev libgtest-dev libbenchmark-dev libboost1.81-dev)
+          nlohmann-json3-dev libfmt-dev libgtest-dev libbenchmark-dev libboost1.81-dev time)
 
 sudo_if_needed() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
@@ -41,7 +41,10 @@ build_dir="${BIFCTL_BUILD_DIR:-build}"
 # BIFCTL_UNITY_BUILD: the library compiled in batches of sources, a third
 # less compile time for a full build (CMakeLists.txt).
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DBIFCTL_UNITY_BUILD=ON >/dev/null
-cmake --build "$build_dir" -j"$(nproc)"
+case "$mode" in
+  main) cmake --build "$build_dir" -j"$(nproc)" --target bifctl ;;  # only what the main job runs
+  *) cmake --build "$build_dir" -j"$(nproc)" ;;
+esac
 
 case "$mode" in
   main)

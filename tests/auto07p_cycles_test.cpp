@@ -390,5 +390,41 @@ TEST_F(Auto07pCyclesTest, Hp115FoldOfCyclesCurveInAlphaAndN3) {
   }
 }
 
+// The benchmark of the curves against AUTO-07p (bench/compare_auto_cycle_curves.sh,
+// whose figures the README and docs/cycle-curves.md quote) runs and prints
+// both tools' points, times and the ratio for both curves; here one run of
+// 20 steps each way (the figures themselves are timings, not tested).
+TEST_F(Auto07pCyclesTest, CurveBenchmarkScriptRuns) {
+  const std::string binary = BIFCTL_BINARY;
+  const std::string build = binary.substr(0, binary.rfind('/'));
+  const CommandResult r = RunCommand(
+      "bash " + testing::SourcePath("bench/compare_auto_cycle_curves.sh") + " " + build + " 1 20");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("HP115 folds of cycles in (alpha, n3)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Roessler period doublings in (a, c)"), std::string::npos) << r.output;
+  int ratios = 0;
+  for (size_t at = r.output.find("ratio AUTO / bifctl per point"); at != std::string::npos;
+       at = r.output.find("ratio AUTO / bifctl per point", at + 1)) {
+    const double ratio = std::stod(r.output.substr(at + 30));
+    EXPECT_GT(ratio, 0.0);
+    EXPECT_TRUE(std::isfinite(ratio));
+    ++ratios;
+  }
+  EXPECT_EQ(ratios, 2) << r.output;
+  // Both tools took points on both curves: "  bifctl ... N points".
+  for (const char* tool : {"  AUTO-07p ", "  bifctl   "}) {
+    int rows = 0;
+    for (size_t at = r.output.find(tool); at != std::string::npos;
+         at = r.output.find(tool, at + 1)) {
+      const size_t points = r.output.find(" points", at);
+      ASSERT_NE(points, std::string::npos);
+      const size_t start = r.output.rfind(' ', points - 1);
+      EXPECT_GT(std::stoi(r.output.substr(start + 1, points - start - 1)), 5) << r.output;
+      ++rows;
+    }
+    EXPECT_EQ(rows, 2) << tool << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace bifctl

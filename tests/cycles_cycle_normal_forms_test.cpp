@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "bifctl/bifurcation/hopf.hpp"
@@ -13,6 +14,7 @@
 #include "bifctl/cycles/cycle_continuation.hpp"
 #include "bifctl/cycles/cycle_normal_forms.hpp"
 #include "bifctl/cycles/cycle_start.hpp"
+#include "bifctl/model/builtin.hpp"
 #include "bifctl/model/errors.hpp"
 #include "bifctl/model/text_model.hpp"
 #include "test_support.hpp"
@@ -444,6 +446,59 @@ TEST(FoldOfCyclesNormalForm, CuspOfCyclesOnTheCurve) {
     EXPECT_NEAR(curve.points[c.index].second, 0.0, 1e-6);
     EXPECT_TRUE(curve.points[c.index].fold_of_cycles->degenerate() ||
                 std::abs(curve.points[c.index].fold_of_cycles->b) < 1e-5);
+  }
+}
+
+// Along a branch of orbits through a fold, the normal form predicts the
+// multiplier of the critical direction against the period: on the orbit at
+// xi it is exp(2 b xi T) and the period T0 / (1 - xi), so d mu / d T = 2 b
+// at the fold. HP115's fold of wing-rock orbits at n3 = -1 (no symmetry
+// that would make the term int phi*.A v vanish): b against the slope of
+// the computed multipliers and periods of the points on both sides.
+TEST(FoldOfCyclesNormalForm, Hp115AgainstTheMultipliersAlongTheBranch) {
+  ModelPtr model = LoadModel("hp115");
+  OperatingPoint at = DefaultsWith(*model, "n3", -1.0);
+  at.p[model->info().ParameterIndex("alpha")] = 0.2753;
+  const HopfNormalForm h = ComputeHopfNormalForm(*model, at, 0);
+  // With steps of 0.004 the two agree to 6e-7, with 0.002 to 6e-8: the
+  // parabola's error, O(step^2).
+  for (double step : {0.002}) {
+    CycleOptions o;
+    o.ntst = 50;
+    o.parameter_min = 0.25;
+    o.parameter_max = 0.3;
+    o.max_step = step;
+    o.initial_step = step;
+    o.max_steps = 2000;
+    o.newton_tolerance = 1e-11;
+    const CycleBranch branch = ContinueCycles(model, h.point, 0, StartFromHopf(*model, h, o), o);
+    int fold = -1;
+    for (int i : branch.special)
+      if (branch.points[i].type == CyclePointType::kFold) fold = i;
+    ASSERT_GT(fold, 0);
+    ASSERT_LT(fold + 1, static_cast<int>(branch.points.size()));
+    ASSERT_TRUE(branch.points[fold].fold_of_cycles.has_value());
+    auto critical = [](const CyclePoint& p) {
+      const Eigen::VectorXcd mu = p.multipliers.Nontrivial();
+      int best = 0;
+      for (int k = 1; k < mu.size(); ++k)
+        if (std::abs(mu[k] - 1.0) < std::abs(mu[best] - 1.0)) best = k;
+      return mu[best].real();
+    };
+    // d mu / d T at the fold from the parabola through the fold and its
+    // neighbours (the secant of the neighbours alone is the slope at their
+    // midpoint, off the fold by a third of the step).
+    const CyclePoint& before = branch.points[fold - 1];
+    const CyclePoint& after = branch.points[fold + 1];
+    const double t0 = before.period(), t1 = branch.points[fold].period(), t2 = after.period();
+    const double m0 = critical(before), m1 = critical(branch.points[fold]), m2 = critical(after);
+    const double slope = m0 * (t1 - t2) / ((t0 - t1) * (t0 - t2)) +
+                         m1 * (2 * t1 - t0 - t2) / ((t1 - t0) * (t1 - t2)) +
+                         m2 * (t1 - t0) / ((t2 - t0) * (t2 - t1));
+    std::printf("step %g: b = %.10g, slope / 2 = %.10g (periods %.6g %.6g %.6g)\n", step,
+                branch.points[fold].fold_of_cycles->b, slope / 2, before.period(),
+                branch.points[fold].period(), after.period());
+    EXPECT_NEAR(branch.points[fold].fold_of_cycles->b, slope / 2, 1e-6);
   }
 }
 

@@ -45,7 +45,8 @@ void AddCycleOptions(CLI::App* cmd, CycleArgs* a) {
   cmd->add_option("--cycle-steps", a->max_steps, "maximum steps per orbit branch")
       ->capture_default_str()
       ->check(IsCount(1, kMaxInt));
-  cmd->add_option("--cycle-tol", a->tolerance, "Newton tolerance: relative change of the unknowns")
+  cmd->add_option("--cycle-tol", a->tolerance,
+                  "Newton tolerance: relative change of the unknowns (also of the --curve curves)")
       ->capture_default_str()
       ->check(IsPositive());
   cmd->add_option("--locate-tol", a->locate_tolerance,

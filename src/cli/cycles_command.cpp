@@ -81,6 +81,8 @@ class CyclesCommand : public Command {
     CycleCurveOptions curve_options;
     if (!curves_.range.empty())
       curve_options = MakeCycleCurveOptions(info, curves_, parameter, from, to, &second_parameter);
+    // The curves' corrector to the orbits' tolerance (--cycle-tol).
+    curve_options.newton_tolerance = cycles_.tolerance;
     branch_.output_cost =
         kBranchOutputCosts.Of(!args_.json_path.empty(), false, !report_path_.empty());
     HopfOptions hopf_options;

@@ -19,7 +19,7 @@ three runs chained by restart files:
   4-6. with --curve PAR2 TYPE V1,V2,..., IPS = 2, ISW = 2 from the first
      TYPE (LP or PD) point of run 2: the curve of that cycle bifurcation in
      (PAR(1), PAR(PAR2)) (see run_curve), with UZ points where PAR(PAR2)
-     takes the values, within their range.
+     takes the values, within their range ("-": none).
 --set adds AUTO constants to every run (after the defaults below, so they
 override them). MODEL is hp115 (the equations of run_auto.py's hp115.f90), hopf_quintic,
 rossler or ab; the constants of each run are in MODELS below.
@@ -35,6 +35,7 @@ Output, one record a line, fields separated by spaces:
                                       its NTPL = NTST NCOL + 1 mesh nodes
                                       (T in [0, 1], scaled time)
   curve RUN TYPE PAR1 PAR2 PERIOD     each labelled point of runs 5 and 6
+  points RUN N                        the steps of runs 5 and 6
   time RUN SECONDS                    wall time of each AUTO run
 Exit status: 0 on success, 77 if AUTO-07p is not available, 1 on failure.
 """
@@ -173,7 +174,7 @@ def main(argv):
             k += 2
         elif argv[k] == "--curve":
             curve = (int(argv[k + 1]), argv[k + 2],
-                     [float(v) for v in argv[k + 3].split(",") if v])
+                     [float(v) for v in argv[k + 3].split(",") if v and v != "-"])
             k += 4
         elif argv[k] == "--curve-nmx":
             CURVE_NMX[0] = int(argv[k + 1])
@@ -278,12 +279,27 @@ def run_curve(work, executable, base, ntst, solutions, curve):
             work, executable, "%s, IRS = %d, DS = %g, NMX = %d, %s"
             % (common, ends[-1]["label"], ds, CURVE_NMX[0], uz), name)
         print("time %s %.6f" % (name, seconds))
+        print("points %s %d" % (name, count_points(os.path.join(work, "fort.7"))))
         for c in points:
             t = c["type"]
             t = t % 10 if t > 0 else -((-t) % 10)
             print("curve %s %s %.17g %.17g %.17g" % (
                 name, TYPE_NAMES.get(t, str(c["type"])), c["par"][0],
                 c["par"][second - 1], c["par"][10]))
+
+
+def count_points(path):
+    """The continuation steps a run wrote into its fort.7 (rows with a
+    nonzero branch and point number; the b. file of that run only)."""
+    n = 0
+    with open(path) as f:
+        for line in f:
+            fields = line.split()
+            if len(fields) > 2 and fields[0].lstrip("-").isdigit() and \
+                    int(fields[0]) != 0 and fields[1].lstrip("-").isdigit() and \
+                    int(fields[1]) != 0:
+                n += 1
+    return n
 
 
 def report(run, solutions):
