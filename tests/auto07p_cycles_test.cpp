@@ -202,6 +202,16 @@ class Auto07pCyclesTest : public ::testing::Test {
 
   // Every UZ point of AUTO's curve against bifctl's point at the same value
   // of the second parameter: the first parameter and the period to 1e-7.
+  // AUTO-07p 0.9.2 labels no codimension-two point on these curves (only
+  // UZ, EP, MX, and LP where the curve turns in the first parameter):
+  // neither does bifctl.
+  static void SameCodimTwoPoints(const AutoResult& a, const CycleCurve& curve) {
+    for (const AutoCurvePoint& c : a.curve)
+      EXPECT_TRUE(c.type == "UZ" || c.type == "EP" || c.type == "MX" || c.type == "LP")
+          << "AUTO label " << c.type << " at " << c.second;
+    EXPECT_TRUE(curve.codim2.empty()) << ToString(curve.codim2.front().type);
+  }
+
   static void CompareCurve(const AutoResult& a, const CycleCurve& curve, int expected) {
     int compared = 0;
     for (const AutoCurvePoint& c : a.curve) {
@@ -318,6 +328,7 @@ TEST_F(Auto07pCyclesTest, RosslerPeriodDoublingCurve) {
   options.newton_tolerance = 1e-10;
   const CycleCurve curve = ContinueCycleCurve(model, b, pd, 2, options);
   CompareCurve(a, curve, 3);
+  SameCodimTwoPoints(a, curve);
 }
 
 // The fold of cycles of the quintic Hopf normal form in (mu, omega): mu =
@@ -342,6 +353,7 @@ TEST_F(Auto07pCyclesTest, QuinticFoldOfCyclesCurve) {
   options.newton_tolerance = 1e-10;
   const CycleCurve curve = ContinueCycleCurve(model, b, fold, 1, options);
   CompareCurve(a, curve, 3);
+  SameCodimTwoPoints(a, curve);
   for (const CycleCurvePoint& p : curve.points) {
     EXPECT_NEAR(p.first, -0.25, 1e-9);
     EXPECT_NEAR(p.period, 2 * M_PI / p.second, 1e-8 * p.period);
@@ -374,6 +386,7 @@ TEST_F(Auto07pCyclesTest, Hp115FoldOfCyclesCurveInAlphaAndN3) {
   const CycleCurve curve =
       ContinueCycleCurve(model, b, fold, model->info().ParameterIndex("n3"), options);
   CompareCurve(a, curve, 4);
+  SameCodimTwoPoints(a, curve);
   // The end at the GH point: bifctl's last two points bracket AUTO's end.
   ASSERT_EQ(curve.ends.size(), 2u);
   EXPECT_EQ(curve.ends.front().first, CycleCurveTermination::kEquilibrium);
