@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -25,6 +26,24 @@ std::string TempPath(const std::string& name) {
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
+}
+
+// The sample run of docs/cycles.md ("HP115 wing rock") is what the program
+// prints, character for character.
+TEST(CyclesCli, TheSampleOfTheDocsIsTheProgramsOutput) {
+  const std::string command =
+      "cycles hp115 --param alpha --from 0.1 --to 0.6 --uz 0.2 --cycle-every 8";
+  std::ifstream in(testing::SourcePath("docs/cycles.md"));
+  const std::string docs((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string prompt = "$ bifctl " + command + "\n";
+  const size_t start = docs.find(prompt);
+  ASSERT_NE(start, std::string::npos) << "no sample of `" << command << "` in docs/cycles.md";
+  const size_t end = docs.find("```", start);
+  ASSERT_NE(end, std::string::npos);
+  const std::string sample = docs.substr(start + prompt.size(), end - start - prompt.size());
+  const Result r = Bifctl(command);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, sample);
 }
 
 TEST(CyclesCli, Hp115WingRockFromEveryHopfPoint) {
